@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(hbf VERSION 0.1.0 LANGUAGES CXX)
+
+# hbf: a distributed, history-based continuous action ensemble over LCM.
+# See docs/architecture.md for the process layout.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Vector width: Release builds tune for the building machine by default
+# (the DDPG update is the hot path, see docs/performance.md). Turn it off
+# for binaries that must run on other CPUs.
+option(HBF_NATIVE "Compile with -march=native" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                    -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
+                    -Wnull-dereference -Wformat=2)
+if(HBF_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(HbfDependencies)
+include(LcmTypes)
+
+# Every header is included relative to the source root: "learner/ddpg.h".
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+add_subdirectory(sim)
+add_subdirectory(learner)
+add_subdirectory(arbiter)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

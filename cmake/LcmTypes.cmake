@@ -1,0 +1,53 @@
+# add_lcm_types(<name> PACKAGE <pkg> FILES <a_t.lcm> ...)
+#
+# Generates C++ headers (and Java classes plus <name>.jar when Java is found)
+# into the build tree. Enforces the project's conventions at configure time:
+# one struct per file, file name == struct name, every file in <pkg>.
+function(add_lcm_types name)
+  cmake_parse_arguments(ARG "" "PACKAGE" "FILES" ${ARGN})
+  set(gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
+  set(hpps)
+  set(javas)
+  foreach(f ${ARG_FILES})
+    get_filename_component(abs "${f}" ABSOLUTE)
+    get_filename_component(type "${f}" NAME_WE)
+    file(READ "${abs}" text)
+    string(REGEX MATCH "package[ \t]+([A-Za-z0-9_]+)" _ "${text}")
+    if(NOT CMAKE_MATCH_1 STREQUAL ARG_PACKAGE)
+      message(FATAL_ERROR "${f}: package is '${CMAKE_MATCH_1}', expected '${ARG_PACKAGE}'")
+    endif()
+    string(REGEX MATCHALL "struct[ \t]+([A-Za-z0-9_]+)" structs "${text}")
+    list(LENGTH structs n_structs)
+    if(NOT n_structs EQUAL 1)
+      message(FATAL_ERROR "${f}: holds ${n_structs} structs, expected exactly one")
+    endif()
+    string(REGEX MATCH "struct[ \t]+([A-Za-z0-9_]+)" _ "${text}")
+    if(NOT CMAKE_MATCH_1 STREQUAL type)
+      message(FATAL_ERROR "${f}: struct is '${CMAKE_MATCH_1}', file name says '${type}'")
+    endif()
+    set(hpp "${gen}/cpp/${ARG_PACKAGE}/${type}.hpp")
+    set(java "${gen}/java/${ARG_PACKAGE}/${type}.java")
+    add_custom_command(OUTPUT "${hpp}" "${java}"
+      COMMAND "${LCM_GEN_EXECUTABLE}" --cpp --cpp-std c++11
+              --cpp-hpath "${gen}/cpp" --java --jpath "${gen}/java" "${abs}"
+      DEPENDS "${abs}"
+      COMMENT "lcm-gen ${type}"
+      VERBATIM)
+    list(APPEND hpps "${hpp}")
+    list(APPEND javas "${java}")
+  endforeach()
+  add_custom_target(${name}_gen DEPENDS ${hpps})
+  add_library(${name} INTERFACE)
+  target_include_directories(${name} INTERFACE "${gen}/cpp")
+  target_link_libraries(${name} INTERFACE lcm::lcm)
+  add_dependencies(${name} ${name}_gen)
+
+  if(Java_FOUND AND LCM_JAR)
+    include(UseJava)
+    add_jar(${name}_jar SOURCES ${javas} INCLUDE_JARS "${LCM_JAR}"
+            OUTPUT_NAME ${name})
+    add_dependencies(${name} ${name}_jar)
+  else()
+    message(WARNING "Java or lcm.jar not found: no types jar, lcm-spy will not decode hbf types")
+  endif()
+endfunction()

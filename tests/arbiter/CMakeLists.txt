@@ -1,0 +1,1 @@
+# Tests for arbiter/ (see tests/CMakeLists.txt for hbf_test).

@@ -1,0 +1,1 @@
+# Benchmarks: executables that print figures; never timed tests.

@@ -1,0 +1,1 @@
+# Tests for common/ (see tests/CMakeLists.txt for hbf_test).

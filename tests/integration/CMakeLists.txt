@@ -1,0 +1,1 @@
+# Tests for integration/ (see tests/CMakeLists.txt for hbf_test).

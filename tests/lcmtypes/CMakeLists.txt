@@ -1,0 +1,1 @@
+# Tests for lcmtypes/ (see tests/CMakeLists.txt for hbf_test).

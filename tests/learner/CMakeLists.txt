@@ -1,0 +1,1 @@
+# Tests for learner/ (see tests/CMakeLists.txt for hbf_test).

@@ -1,0 +1,1 @@
+# Tests for sim/ (see tests/CMakeLists.txt for hbf_test).
