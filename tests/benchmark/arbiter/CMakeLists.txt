@@ -1,0 +1,1 @@
+# Benchmarks for arbiter (executables that print figures).

@@ -1,0 +1,1 @@
+# Benchmarks for learner (executables that print figures).

@@ -1,0 +1,1 @@
+# Benchmarks for sim (executables that print figures).

@@ -1,0 +1,1 @@
+# Benchmarks for whole (executables that print figures).
