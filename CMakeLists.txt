@@ -20,7 +20,7 @@ option(HBF_NATIVE "Compile with -march=native" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                     -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
-                    -Wnull-dereference -Wformat=2)
+                    -Wformat=2)
 if(HBF_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -1,4 +1,19 @@
 # hbf_common: what every process shares (random numbers, the LCM layer,
-# configuration, files).
-add_library(hbf_common INTERFACE)
-target_link_libraries(hbf_common INTERFACE Eigen3::Eigen)
+# settings, files, signals).
+execute_process(COMMAND git rev-parse --short HEAD
+                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                OUTPUT_VARIABLE HBF_GIT_REVISION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HBF_GIT_REVISION)
+  set(HBF_GIT_REVISION "unknown")
+endif()
+configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
+
+add_library(hbf_common STATIC
+  files.cc
+  lcm_bus.cc
+  settings.cc
+  signals.cc)
+target_include_directories(hbf_common PUBLIC "${PROJECT_BINARY_DIR}/generated")
+target_link_libraries(hbf_common PUBLIC Eigen3::Eigen lcm::lcm
+                      Boost::program_options Threads::Threads)

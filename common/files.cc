@@ -1,0 +1,126 @@
+#include "common/files.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/check.h"
+
+namespace hbf {
+
+namespace {
+
+std::string ErrnoText() { return std::strerror(errno); }
+
+}  // namespace
+
+void MakeDirectories(const std::string& path) {
+  if (path.empty()) return;
+  std::string partial;
+  size_t pos = 0;
+  while (pos != std::string::npos) {
+    pos = path.find('/', pos + 1);
+    partial = path.substr(0, pos);
+    if (partial.empty()) continue;
+    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      throw std::runtime_error("cannot create folder '" + partial +
+                               "': " + ErrnoText());
+    }
+  }
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
+    throw std::runtime_error("'" + path + "' is not a folder");
+  }
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw std::runtime_error("cannot read '" + path + "': " + ErrnoText());
+  }
+  std::ostringstream out;
+  out << file.rdbuf();
+  return out.str();
+}
+
+void WriteFileAtomically(const std::string& path,
+                         const std::string& contents) {
+  const std::string temp =
+      path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error("cannot write '" + temp + "': " + ErrnoText());
+  }
+  size_t written = 0;
+  while (written < contents.size()) {
+    const ssize_t n =
+        ::write(fd, contents.data() + written, contents.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string error = ErrnoText();
+      ::close(fd);
+      ::unlink(temp.c_str());
+      throw std::runtime_error("cannot write '" + temp + "': " + error);
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string error = ErrnoText();
+    ::unlink(temp.c_str());
+    throw std::runtime_error("cannot flush '" + temp + "': " + error);
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string error = ErrnoText();
+    ::unlink(temp.c_str());
+    throw std::runtime_error("cannot rename '" + temp + "' to '" + path +
+                             "': " + error);
+  }
+}
+
+CsvWriter::CsvWriter(const std::string& path,
+                     const std::vector<std::string>& header)
+    : path_(path), columns_(header.size()) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot write '" + path + "': " + ErrnoText());
+  }
+  WriteRow(header);
+}
+
+CsvWriter::~CsvWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void CsvWriter::WriteRow(const std::vector<std::string>& cells) {
+  HBF_CHECK(cells.size() == columns_);
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i > 0) line += ',';
+    line += cells[i];
+  }
+  line += '\n';
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
+      std::fflush(file_) != 0) {
+    throw std::runtime_error("cannot write '" + path_ + "': " + ErrnoText());
+  }
+}
+
+std::string FormatExact(double x) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.17g", x);
+  return text;
+}
+
+std::string FormatShort(double x, int digits) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.*g", digits, x);
+  return text;
+}
+
+}  // namespace hbf

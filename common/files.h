@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace hbf {
+
+/// Creates `path` and its parents. Throws std::runtime_error on failure.
+void MakeDirectories(const std::string& path);
+
+/// Reads a whole file. Throws std::runtime_error naming the file on failure.
+std::string ReadFile(const std::string& path);
+
+/// Writes `contents` to `path` atomically: a temporary file in the same
+/// folder, flushed to disk, then renamed over `path`. A crash leaves either
+/// the old file or the new one, never a torn one.
+void WriteFileAtomically(const std::string& path, const std::string& contents);
+
+/// A CSV file written row by row and flushed after every row, so a crash
+/// loses nothing already written.
+class CsvWriter {
+ public:
+  /// Creates (truncates) `path` and writes `header`. Throws on failure.
+  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  /// Writes one row of already formatted cells and flushes it.
+  void WriteRow(const std::vector<std::string>& cells);
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  size_t columns_ = 0;
+};
+
+/// Formats a double so that it reads back to the same value.
+std::string FormatExact(double x);
+
+/// Formats a double with `digits` significant digits.
+std::string FormatShort(double x, int digits = 6);
+
+}  // namespace hbf

@@ -1,0 +1,131 @@
+#include "common/lcm_bus.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace hbf {
+
+namespace {
+
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Value of `key` in the query part of `url`, or "" when absent.
+std::string QueryValue(const std::string& url, const std::string& key) {
+  const size_t query = url.find('?');
+  if (query == std::string::npos) return "";
+  size_t pos = query + 1;
+  while (pos < url.size()) {
+    size_t end = url.find('&', pos);
+    if (end == std::string::npos) end = url.size();
+    const std::string item = url.substr(pos, end - pos);
+    const size_t eq = item.find('=');
+    if (item.substr(0, eq) == key) {
+      return eq == std::string::npos ? "" : item.substr(eq + 1);
+    }
+    pos = end + 1;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string WithReceiveBuffer(const std::string& url, int bytes) {
+  if (!StartsWith(url, "udpm://") || bytes <= 0) return url;
+  if (url.find("recv_buf_size=") != std::string::npos) return url;
+  const char separator = url.find('?') == std::string::npos ? '?' : '&';
+  return url + separator + "recv_buf_size=" + std::to_string(bytes);
+}
+
+int LcmUrlTtl(const std::string& url) {
+  if (!StartsWith(url, "udpm://")) return -1;
+  const std::string ttl = QueryValue(url, "ttl");
+  if (ttl.empty()) return 0;
+  try {
+    size_t used = 0;
+    const int value = std::stoi(ttl, &used);
+    if (used != ttl.size()) return -2;
+    return value;
+  } catch (const std::exception&) {
+    return -2;
+  }
+}
+
+void ValidateLcmUrl(const std::string& url, bool allow_routed_ttl) {
+  const bool known = StartsWith(url, "udpm://") || StartsWith(url, "memq://") ||
+                     StartsWith(url, "file://") || StartsWith(url, "tcpq://");
+  if (!known) {
+    throw std::invalid_argument(
+        "lcm url '" + url +
+        "': accepted schemes are udpm://, memq://, file:// and tcpq://");
+  }
+  if (StartsWith(url, "udpm://")) {
+    const int ttl = LcmUrlTtl(url);
+    if (ttl < 0) {
+      throw std::invalid_argument("lcm url '" + url +
+                                  "': ttl must be an integer");
+    }
+    if (ttl > 1 && !allow_routed_ttl) {
+      throw std::invalid_argument(
+          "lcm url '" + url +
+          "': ttl must be 0 (this host) or 1 (the LAN); larger values "
+          "reach routed networks and are refused");
+    }
+  }
+}
+
+LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
+    : url_(WithReceiveBuffer(url, receive_buffer_bytes)) {
+  lcm_ = std::make_unique<lcm::LCM>(url_);
+  if (!lcm_->good()) {
+    throw std::runtime_error(
+        "cannot start LCM on '" + url_ +
+        "' (for udpm:// a multicast route is needed, e.g. "
+        "'ip route add 224.0.0.0/4 dev lo')");
+  }
+}
+
+LcmBus::~LcmBus() = default;
+
+int LcmBus::HandleTimeout(int timeout_ms) {
+  // LCM dispatches at most one message per call.
+  const int status = lcm_->handleTimeout(timeout_ms);
+  if (status < 0) throw std::runtime_error("LCM receive failed on " + url_);
+  return status > 0 ? 1 : 0;
+}
+
+int LcmBus::HandlePending() {
+  int handled = 0;
+  while (true) {
+    const int n = HandleTimeout(0);
+    if (n == 0) break;
+    handled += n;
+  }
+  return handled;
+}
+
+SequenceTracker::Verdict SequenceTracker::Observe(int64_t seq) {
+  if (!started_) {
+    started_ = true;
+    last_ = seq;
+    return Verdict::kFirst;
+  }
+  if (seq == last_ + 1) {
+    last_ = seq;
+    return Verdict::kNext;
+  }
+  if (seq > last_ + 1) {
+    gaps_ += seq - last_ - 1;
+    last_ = seq;
+    return Verdict::kGap;
+  }
+  if (seq == last_) {
+    duplicates_++;
+    return Verdict::kDuplicate;
+  }
+  old_++;
+  return Verdict::kOld;
+}
+
+}  // namespace hbf

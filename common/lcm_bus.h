@@ -1,0 +1,179 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+namespace hbf {
+
+/// The LCM URL every hbf process uses unless told otherwise: the host only
+/// (ttl=0), LCM's default group and port.
+inline constexpr const char* kDefaultLcmUrl =
+    "udpm://239.255.76.67:7667?ttl=0";
+
+/// Receive buffer asked of the kernel for udpm sockets, bytes. The kernel
+/// caps it at net.core.rmem_max; see docs/protocol.md.
+inline constexpr int kDefaultReceiveBufferBytes = 8 * 1024 * 1024;
+
+/// What the bus saw that it did not pass on, and what it passed on.
+struct BusCounters {
+  std::atomic<int64_t> delivered{0};      // decoded and handed to a handler
+  std::atomic<int64_t> decode_errors{0};  // undecodable datagrams (bad
+                                          // fingerprint, truncated, garbage)
+  std::atomic<int64_t> foreign_run{0};    // decoded, but for another run
+  std::atomic<int64_t> publish_errors{0};
+};
+
+/// Returns `url` with recv_buf_size=`bytes` added when it is a udpm URL
+/// without one; other URLs are returned unchanged.
+std::string WithReceiveBuffer(const std::string& url, int bytes);
+
+/// Checks that `url` is one hbf can use (udpm://, memq://, file://, tcpq://)
+/// and that a udpm ttl, if given, is 0..1 unless `allow_routed_ttl`. Throws
+/// std::invalid_argument naming the problem.
+void ValidateLcmUrl(const std::string& url, bool allow_routed_ttl = false);
+
+/// The TTL of a udpm URL (0 when absent, as LCM assumes); -1 for others.
+int LcmUrlTtl(const std::string& url);
+
+/// A small, typed layer over one lcm::LCM handle, shared by every process.
+///
+/// * Subscriptions never drop silently: their queues are unbounded
+///   (LCM 1.3.1's default keeps about 30 messages and drops the newest).
+/// * Decoding happens here, so undecodable datagrams are counted instead of
+///   only printed by LCM.
+/// * With a run filter set, messages of other runs are counted and dropped.
+///
+/// Publishing is thread-safe; Handle*() must be called from one thread.
+class LcmBus {
+ public:
+  /// Connects to `url` (after WithReceiveBuffer). Throws std::runtime_error
+  /// when LCM cannot start, e.g. without a multicast route.
+  explicit LcmBus(const std::string& url,
+                  int receive_buffer_bytes = kDefaultReceiveBufferBytes);
+  ~LcmBus();
+  LcmBus(const LcmBus&) = delete;
+  LcmBus& operator=(const LcmBus&) = delete;
+
+  const std::string& url() const { return url_; }
+
+  /// Only messages whose run_id equals `run_id` reach run-filtered handlers;
+  /// 0 accepts every run.
+  void SetRunFilter(int64_t run_id) { run_filter_.store(run_id); }
+  int64_t run_filter() const { return run_filter_.load(); }
+
+  /// Encodes and publishes `msg` on `channel`. Returns false (and counts) on
+  /// failure.
+  template <class Msg>
+  bool Publish(const std::string& channel, const Msg& msg) {
+    const int size = msg.getEncodedSize();
+    std::vector<uint8_t> buffer(static_cast<size_t>(size));
+    if (msg.encode(buffer.data(), 0, size) != size) {
+      counters_.publish_errors++;
+      return false;
+    }
+    if (lcm_->publish(channel, buffer.data(), static_cast<unsigned>(size)) !=
+        0) {
+      counters_.publish_errors++;
+      return false;
+    }
+    return true;
+  }
+
+  /// Subscribes `handler` to channels matching `channel_regex` (LCM's
+  /// implicitly anchored regular expression). With `filter_run`, messages
+  /// whose run_id differs from the run filter are counted and dropped.
+  template <class Msg>
+  void Subscribe(const std::string& channel_regex,
+                 std::function<void(const Msg&, const std::string&)> handler,
+                 bool filter_run = true) {
+    auto sub = std::make_unique<TypedSubscription<Msg>>(this, std::move(handler),
+                                                        filter_run);
+    lcm::Subscription* raw = lcm_->subscribe(
+        channel_regex, &SubscriptionBase::OnRaw,
+        static_cast<SubscriptionBase*>(sub.get()));
+    raw->setQueueCapacity(0);  // unbounded: never drop silently
+    subscriptions_.push_back(std::move(sub));
+  }
+
+  /// Dispatches one message, waiting at most `timeout_ms` for it. Returns 1
+  /// when a message was handled, 0 on timeout. Throws on a transport error.
+  int HandleTimeout(int timeout_ms);
+
+  /// Dispatches everything already pending without waiting.
+  int HandlePending();
+
+  const BusCounters& counters() const { return counters_; }
+
+ private:
+  struct SubscriptionBase {
+    virtual ~SubscriptionBase() = default;
+    virtual void OnRaw(const lcm::ReceiveBuffer* buffer,
+                       const std::string& channel) = 0;
+  };
+
+  template <class Msg>
+  struct TypedSubscription : SubscriptionBase {
+    TypedSubscription(LcmBus* bus_in,
+                      std::function<void(const Msg&, const std::string&)> fn,
+                      bool filter)
+        : bus(bus_in), handler(std::move(fn)), filter_run(filter) {}
+    void OnRaw(const lcm::ReceiveBuffer* buffer,
+               const std::string& channel) override {
+      Msg msg;
+      const int64_t size = buffer->data_size;
+      if (size > INT32_MAX ||
+          msg.decode(buffer->data, 0, static_cast<int>(size)) < 0) {
+        bus->counters_.decode_errors++;
+        return;
+      }
+      const int64_t filter = bus->run_filter_.load();
+      if (filter_run && filter != 0 && msg.run_id != filter) {
+        bus->counters_.foreign_run++;
+        return;
+      }
+      bus->counters_.delivered++;
+      handler(msg, channel);
+    }
+    LcmBus* bus;
+    std::function<void(const Msg&, const std::string&)> handler;
+    bool filter_run;
+  };
+
+  std::string url_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
+  std::atomic<int64_t> run_filter_{0};
+  BusCounters counters_;
+};
+
+/// Tracks a per-publisher sequence (e.g. step numbers) and counts what LCM
+/// cannot tell: gaps, duplicates and out-of-order arrivals.
+class SequenceTracker {
+ public:
+  enum class Verdict { kFirst, kNext, kGap, kDuplicate, kOld };
+
+  /// Records `seq` and says how it relates to the last one seen.
+  Verdict Observe(int64_t seq);
+
+  int64_t last() const { return last_; }
+  int64_t gaps() const { return gaps_; }            // sequence numbers skipped
+  int64_t duplicates() const { return duplicates_; }
+  int64_t old() const { return old_; }              // arrived after a later one
+  void Reset() { *this = SequenceTracker(); }
+
+ private:
+  bool started_ = false;
+  int64_t last_ = -1;
+  int64_t gaps_ = 0;
+  int64_t duplicates_ = 0;
+  int64_t old_ = 0;
+};
+
+}  // namespace hbf

@@ -1,0 +1,277 @@
+#include "common/settings.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <boost/program_options.hpp>
+
+namespace hbf {
+
+namespace po = boost::program_options;
+
+namespace {
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += items[i];
+  }
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const size_t begin = s.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return "";
+  const size_t end = s.find_last_not_of(" \t\r\n");
+  return s.substr(begin, end - begin + 1);
+}
+
+// Options description with every key as an optional string.
+po::options_description Describe(const std::vector<SettingKey>& keys) {
+  po::options_description description("configuration keys");
+  for (const SettingKey& key : keys) {
+    description.add_options()(key.name.c_str(), po::value<std::string>(),
+                              key.help.c_str());
+  }
+  return description;
+}
+
+// Applies the values Boost parsed, naming the origin in errors.
+template <class Parsed>
+std::vector<std::pair<std::string, std::string>> Collect(
+    const Parsed& parsed) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& option : parsed.options) {
+    if (option.value.empty()) {
+      out.emplace_back(option.string_key, "");
+    } else {
+      out.emplace_back(option.string_key, option.value.back());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Settings::Settings(std::vector<SettingKey> keys) : keys_(std::move(keys)) {
+  for (const SettingKey& key : keys_) {
+    if (values_.count(key.name) != 0) {
+      std::abort();  // a key declared twice is a programming error
+    }
+    values_[key.name] = key.default_value;
+  }
+}
+
+void Settings::Store(const std::string& key, const std::string& value,
+                     const std::string& origin) {
+  auto it = values_.find(key);
+  if (it == values_.end()) {
+    throw ConfigError(origin + ": unknown key '" + key + "'");
+  }
+  it->second = Trim(value);
+}
+
+void Settings::Set(const std::string& key, const std::string& value) {
+  Store(key, value, "setting");
+}
+
+bool Settings::ParseCommandLine(int argc, const char* const* argv,
+                                std::string* help) {
+  po::options_description generic("options");
+  generic.add_options()("help,h", "print this help and exit")(
+      "config,c", po::value<std::vector<std::string>>()->composing(),
+      "INI file to read (several allowed; later ones override earlier "
+      "ones; the command line overrides all)");
+  po::options_description all;
+  all.add(generic).add(Describe(keys_));
+  po::parsed_options parsed(&all);
+  try {
+    parsed = po::command_line_parser(argc, argv).options(all).run();
+  } catch (const po::error& e) {
+    throw ConfigError(std::string("command line: ") + e.what());
+  }
+  std::vector<std::pair<std::string, std::string>> cli;
+  for (const auto& [key, value] : Collect(parsed)) {
+    if (key == "help") {
+      std::ostringstream text;
+      text << all;
+      if (help != nullptr) *help = text.str();
+      return false;
+    }
+    if (key == "config") {
+      ParseIniFile(value);
+    } else {
+      cli.emplace_back(key, value);
+    }
+  }
+  for (const auto& [key, value] : cli) Store(key, value, "command line");
+  return true;
+}
+
+void Settings::ParseIniText(const std::string& text,
+                            const std::string& origin) {
+  std::istringstream stream(text);
+  const po::options_description description = Describe(keys_);
+  po::parsed_options parsed(&description);
+  try {
+    parsed = po::parse_config_file(stream, description, false);
+  } catch (const po::error& e) {
+    throw ConfigError(origin + ": " + e.what());
+  }
+  for (const auto& [key, value] : Collect(parsed)) Store(key, value, origin);
+}
+
+void Settings::ParseIniFile(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError("cannot read config file '" + path + "'");
+  std::ostringstream text;
+  text << file.rdbuf();
+  ParseIniText(text.str(), path);
+}
+
+bool Settings::Has(const std::string& key) const {
+  auto it = values_.find(key);
+  return it != values_.end() && !it->second.empty();
+}
+
+const std::string& Settings::Raw(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) std::abort();  // undeclared key: programming error
+  return it->second;
+}
+
+std::string Settings::GetString(const std::string& key) const {
+  return Raw(key);
+}
+
+std::string Settings::GetChoice(const std::string& key,
+                                const std::vector<std::string>& choices) const {
+  const std::string& value = Raw(key);
+  for (const std::string& choice : choices) {
+    if (value == choice) return value;
+  }
+  throw ConfigError(key + " = '" + value + "': accepted values are " +
+                    Join(choices));
+}
+
+double Settings::GetDouble(const std::string& key, double min,
+                           double max) const {
+  const std::string& value = Raw(key);
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(value.c_str(), &end);
+  if (value.empty() || end == nullptr || *end != '\0' || errno == ERANGE ||
+      !std::isfinite(x)) {
+    throw ConfigError(key + " = '" + value + "': expected a finite number");
+  }
+  if (x < min || x > max) {
+    std::ostringstream range;
+    range << key << " = " << value << ": out of range, accepted [" << min
+          << ", " << max << "]";
+    throw ConfigError(range.str());
+  }
+  return x;
+}
+
+int64_t Settings::GetInt(const std::string& key, int64_t min,
+                         int64_t max) const {
+  const std::string& value = Raw(key);
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(value.c_str(), &end, 10);
+  if (value.empty() || end == nullptr || *end != '\0' || errno == ERANGE) {
+    // Accept integral values written in float notation, such as 1e5.
+    char* fend = nullptr;
+    const double d = std::strtod(value.c_str(), &fend);
+    if (value.empty() || *fend != '\0' || !std::isfinite(d) ||
+        d != std::floor(d) || std::fabs(d) > 9e15) {
+      throw ConfigError(key + " = '" + value + "': expected an integer");
+    }
+    if (d < static_cast<double>(min) || d > static_cast<double>(max)) {
+      throw ConfigError(key + " = " + value + ": out of range, accepted [" +
+                        std::to_string(min) + ", " + std::to_string(max) +
+                        "]");
+    }
+    return static_cast<int64_t>(d);
+  }
+  if (x < min || x > max) {
+    throw ConfigError(key + " = " + value + ": out of range, accepted [" +
+                      std::to_string(min) + ", " + std::to_string(max) + "]");
+  }
+  return x;
+}
+
+uint64_t Settings::GetUint(const std::string& key) const {
+  const std::string& value = Raw(key);
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long x = std::strtoull(value.c_str(), &end, 10);
+  if (value.empty() || value[0] == '-' || *end != '\0' || errno == ERANGE) {
+    throw ConfigError(key + " = '" + value +
+                      "': expected a non-negative integer");
+  }
+  return x;
+}
+
+bool Settings::GetBool(const std::string& key) const {
+  const std::string& value = Raw(key);
+  if (value == "true" || value == "1" || value == "yes" || value == "on") {
+    return true;
+  }
+  if (value == "false" || value == "0" || value == "no" || value == "off") {
+    return false;
+  }
+  throw ConfigError(key + " = '" + value +
+                    "': accepted values are true, false (also 1/0, yes/no, "
+                    "on/off)");
+}
+
+std::vector<double> Settings::GetDoubleList(const std::string& key) const {
+  std::vector<double> out;
+  std::istringstream stream(Raw(key));
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    item = Trim(item);
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) {
+      throw ConfigError(key + " = '" + Raw(key) +
+                        "': expected comma-separated finite numbers");
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::string Settings::ToIni() const {
+  // Group by section (the part before the last '.'), in declaration order.
+  std::vector<std::string> sections;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>>
+      by_section;
+  for (const SettingKey& key : keys_) {
+    const std::string& value = values_.at(key.name);
+    if (value.empty()) continue;
+    const size_t dot = key.name.rfind('.');
+    const std::string section =
+        dot == std::string::npos ? "" : key.name.substr(0, dot);
+    const std::string name =
+        dot == std::string::npos ? key.name : key.name.substr(dot + 1);
+    if (by_section.count(section) == 0) sections.push_back(section);
+    by_section[section].emplace_back(name, value);
+  }
+  std::ostringstream out;
+  for (const std::string& section : sections) {
+    if (!section.empty()) out << "[" << section << "]\n";
+    for (const auto& [name, value] : by_section[section]) {
+      out << name << " = " << value << "\n";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace hbf
