@@ -49,8 +49,7 @@ std::string ReadFile(const std::string& path) {
   return out.str();
 }
 
-void WriteFileAtomically(const std::string& path,
-                         const std::string& contents) {
+void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string temp =
       path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -79,10 +79,9 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
     : url_(WithReceiveBuffer(url, receive_buffer_bytes)) {
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) {
-    throw std::runtime_error(
-        "cannot start LCM on '" + url_ +
-        "' (for udpm:// a multicast route is needed, e.g. "
-        "'ip route add 224.0.0.0/4 dev lo')");
+    throw std::runtime_error("cannot start LCM on '" + url_ +
+                             "' (for udpm:// a multicast route is needed, e.g. "
+                             "'ip route add 224.0.0.0/4 dev lo')");
   }
 }
 

@@ -14,8 +14,7 @@ namespace hbf {
 
 /// The LCM URL every hbf process uses unless told otherwise: the host only
 /// (ttl=0), LCM's default group and port.
-inline constexpr const char* kDefaultLcmUrl =
-    "udpm://239.255.76.67:7667?ttl=0";
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 /// Receive buffer asked of the kernel for udpm sockets, bytes. The kernel
 /// caps it at net.core.rmem_max; see docs/protocol.md.
@@ -93,11 +92,11 @@ class LcmBus {
   void Subscribe(const std::string& channel_regex,
                  std::function<void(const Msg&, const std::string&)> handler,
                  bool filter_run = true) {
-    auto sub = std::make_unique<TypedSubscription<Msg>>(this, std::move(handler),
-                                                        filter_run);
-    lcm::Subscription* raw = lcm_->subscribe(
-        channel_regex, &SubscriptionBase::OnRaw,
-        static_cast<SubscriptionBase*>(sub.get()));
+    auto sub = std::make_unique<TypedSubscription<Msg>>(
+        this, std::move(handler), filter_run);
+    lcm::Subscription* raw =
+        lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw,
+                        static_cast<SubscriptionBase*>(sub.get()));
     raw->setQueueCapacity(0);  // unbounded: never drop silently
     subscriptions_.push_back(std::move(sub));
   }
@@ -163,9 +162,9 @@ class SequenceTracker {
   Verdict Observe(int64_t seq);
 
   int64_t last() const { return last_; }
-  int64_t gaps() const { return gaps_; }            // sequence numbers skipped
+  int64_t gaps() const { return gaps_; }  // sequence numbers skipped
   int64_t duplicates() const { return duplicates_; }
-  int64_t old() const { return old_; }              // arrived after a later one
+  int64_t old() const { return old_; }  // arrived after a later one
   void Reset() { *this = SequenceTracker(); }
 
  private:

@@ -44,9 +44,7 @@ class Rng {
   }
 
   /// Uniform double in [0, 1) with 53 random bits.
-  double Uniform() {
-    return static_cast<double>(NextU64() >> 11) * 0x1.0p-53;
-  }
+  double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
   /// Uniform double in [lo, hi).
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }

@@ -42,8 +42,7 @@ po::options_description Describe(const std::vector<SettingKey>& keys) {
 
 // Applies the values Boost parsed, naming the origin in errors.
 template <class Parsed>
-std::vector<std::pair<std::string, std::string>> Collect(
-    const Parsed& parsed) {
+std::vector<std::pair<std::string, std::string>> Collect(const Parsed& parsed) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& option : parsed.options) {
     if (option.value.empty()) {
@@ -193,8 +192,7 @@ int64_t Settings::GetInt(const std::string& key, int64_t min,
     }
     if (d < static_cast<double>(min) || d > static_cast<double>(max)) {
       throw ConfigError(key + " = " + value + ": out of range, accepted [" +
-                        std::to_string(min) + ", " + std::to_string(max) +
-                        "]");
+                        std::to_string(min) + ", " + std::to_string(max) + "]");
     }
     return static_cast<int64_t>(d);
   }

@@ -3,10 +3,15 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
-# hbf_test(<name> SOURCES <files> LIBS <libs> [LABELS <labels>] [TIMEOUT <s>])
+# hbf_test(<name> SOURCES <files> LIBS <libs> [LABELS <labels>] [TIMEOUT <s>]
+#          [NETNS])
 # Builds one gtest executable and registers every test in it with ctest.
+# NETNS runs each test (and the discovery) inside a private network namespace
+# (tests/tools/run_in_netns.sh): use it for every test that opens udpm
+# sockets or starts processes.
+set(HBF_NETNS_WRAPPER "${CMAKE_CURRENT_SOURCE_DIR}/tools/run_in_netns.sh")
 function(hbf_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "NETNS" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT ARG_SOURCES)
     set(ARG_SOURCES "${name}.cc")
   endif()
@@ -15,6 +20,11 @@ function(hbf_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  if(ARG_NETNS)
+    set_target_properties(${name} PROPERTIES
+      CROSSCOMPILING_EMULATOR "${HBF_NETNS_WRAPPER}")
+    list(APPEND ARG_LABELS netns)
+  endif()
   target_compile_definitions(${name} PRIVATE
     HBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HBF_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}

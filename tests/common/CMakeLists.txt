@@ -1,1 +1,5 @@
-# Tests for common/ (see tests/CMakeLists.txt for hbf_test).
+# Tests for common/.
+hbf_test(settings_test LIBS hbf_common)
+hbf_test(files_test LIBS hbf_common)
+hbf_test(lcm_bus_test LIBS hbf_common hbf_lcmtypes)
+hbf_test(lcm_bus_udpm_test LIBS hbf_common hbf_lcmtypes NETNS TIMEOUT 120)

@@ -1,1 +1,3 @@
-# Tests for lcmtypes/ (see tests/CMakeLists.txt for hbf_test).
+# Tests for lcmtypes/.
+hbf_test(lcmtypes_convention_test)
+hbf_test(lcmtypes_roundtrip_test LIBS hbf_common hbf_lcmtypes)

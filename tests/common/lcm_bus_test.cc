@@ -1,0 +1,134 @@
+// Tests common/lcm_bus.cc over the in-process transport (memq://).
+#include "common/lcm_bus.h"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/channels.h"
+#include "hbf/proposal_t.hpp"
+#include "hbf/run_announce_t.hpp"
+
+namespace hbf {
+namespace {
+
+proposal_t MakeProposal(int64_t run_id, int64_t step, int member) {
+  proposal_t p;
+  p.utime = 1;
+  p.run_id = run_id;
+  p.step = step;
+  p.member = member;
+  p.test = false;
+  p.action_dim = 2;
+  p.action = {0.5f, -0.25f};
+  p.compute_us = 10;
+  return p;
+}
+
+void Drain(LcmBus* bus) {
+  while (bus->HandleTimeout(0) > 0) {
+  }
+}
+
+TEST(LcmBusTest, TypedPublishSubscribeOverMemq) {
+  LcmBus bus("memq://");
+  std::vector<proposal_t> got;
+  std::vector<std::string> channels;
+  bus.Subscribe<proposal_t>(kProposalChannelPattern,
+                            [&](const proposal_t& p, const std::string& c) {
+                              got.push_back(p);
+                              channels.push_back(c);
+                            });
+  for (int m = 0; m < 16; ++m) {
+    ASSERT_TRUE(bus.Publish(ProposalChannel(m), MakeProposal(7, 3, m)));
+  }
+  Drain(&bus);
+  ASSERT_EQ(got.size(), 16u);
+  EXPECT_EQ(channels[12], "HBF_PROPOSAL_12");
+  EXPECT_EQ(got[12].member, 12);
+  EXPECT_EQ(got[12].action, (std::vector<float>{0.5f, -0.25f}));
+  EXPECT_EQ(bus.counters().delivered, 16);
+}
+
+TEST(LcmBusTest, MoreThanLcmsDefaultQueueIsNotDropped) {
+  // LCM 1.3.1 keeps ~30 messages per subscription by default and drops the
+  // newest; the bus makes queues unbounded.
+  LcmBus bus("memq://");
+  int count = 0;
+  bus.Subscribe<proposal_t>(
+      kProposalChannelPattern,
+      [&](const proposal_t&, const std::string&) { ++count; });
+  for (int i = 0; i < 500; ++i) {
+    bus.Publish(ProposalChannel(i % 16), MakeProposal(1, i, i % 16));
+  }
+  Drain(&bus);
+  EXPECT_EQ(count, 500);
+}
+
+TEST(LcmBusTest, ForeignRunIsCountedAndIgnored) {
+  LcmBus bus("memq://");
+  bus.SetRunFilter(42);
+  int count = 0;
+  bus.Subscribe<proposal_t>(kProposalChannelPattern,
+                            [&](const proposal_t& p, const std::string&) {
+                              EXPECT_EQ(p.run_id, 42);
+                              ++count;
+                            });
+  bus.Publish(ProposalChannel(0), MakeProposal(42, 0, 0));
+  bus.Publish(ProposalChannel(0), MakeProposal(43, 0, 0));
+  bus.Publish(ProposalChannel(1), MakeProposal(42, 0, 1));
+  Drain(&bus);
+  EXPECT_EQ(count, 2);
+  EXPECT_EQ(bus.counters().foreign_run, 1);
+}
+
+TEST(LcmBusTest, GarbageDatagramIsCountedNotFatal) {
+  LcmBus bus("memq://");
+  int count = 0;
+  bus.Subscribe<proposal_t>(
+      kProposalChannelPattern,
+      [&](const proposal_t&, const std::string&) { ++count; });
+  // memq is per handle, so the garbage goes through the bus' own handle: a
+  // message of another type on the subscribed channel does not decode.
+  run_announce_t wrong_type;
+  wrong_type.env = "pendulum";
+  wrong_type.action_dim = 0;
+  bus.Publish(ProposalChannel(3), wrong_type);  // fingerprint mismatch
+  bus.Publish(ProposalChannel(3), MakeProposal(1, 1, 3));
+  Drain(&bus);
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(bus.counters().decode_errors, 1);
+}
+
+TEST(LcmBusTest, UrlValidationAndReceiveBuffer) {
+  EXPECT_EQ(WithReceiveBuffer("udpm://239.255.76.67:7667?ttl=0", 4096),
+            "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4096");
+  EXPECT_EQ(WithReceiveBuffer("udpm://239.255.76.67:7667", 4096),
+            "udpm://239.255.76.67:7667?recv_buf_size=4096");
+  EXPECT_EQ(WithReceiveBuffer("memq://", 4096), "memq://");
+  EXPECT_EQ(LcmUrlTtl("udpm://239.255.76.67:7667?ttl=1"), 1);
+  EXPECT_EQ(LcmUrlTtl("udpm://239.255.76.67:7667"), 0);
+  EXPECT_NO_THROW(ValidateLcmUrl(kDefaultLcmUrl));
+  EXPECT_THROW(ValidateLcmUrl("udpm://239.255.76.67:7667?ttl=32"),
+               std::invalid_argument);
+  EXPECT_THROW(ValidateLcmUrl("http://example"), std::invalid_argument);
+  EXPECT_THROW(ValidateLcmUrl("udpm://239.255.76.67:7667?ttl=x"),
+               std::invalid_argument);
+}
+
+TEST(SequenceTrackerTest, CountsGapsDuplicatesAndOld) {
+  SequenceTracker t;
+  EXPECT_EQ(t.Observe(5), SequenceTracker::Verdict::kFirst);
+  EXPECT_EQ(t.Observe(6), SequenceTracker::Verdict::kNext);
+  EXPECT_EQ(t.Observe(9), SequenceTracker::Verdict::kGap);
+  EXPECT_EQ(t.Observe(9), SequenceTracker::Verdict::kDuplicate);
+  EXPECT_EQ(t.Observe(7), SequenceTracker::Verdict::kOld);
+  EXPECT_EQ(t.gaps(), 2);
+  EXPECT_EQ(t.duplicates(), 1);
+  EXPECT_EQ(t.old(), 1);
+  EXPECT_EQ(t.last(), 9);
+}
+
+}  // namespace
+}  // namespace hbf

@@ -1,0 +1,142 @@
+// Tests common/lcm_bus.cc over real UDP multicast, inside the private network
+// namespace the test runs in (hbf_test NETNS).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/channels.h"
+#include "common/clock.h"
+#include "common/lcm_bus.h"
+#include "hbf/proposal_t.hpp"
+
+namespace hbf {
+namespace {
+
+constexpr const char* kUrl = "udpm://239.255.76.67:7671?ttl=0";
+
+// Child: waits for the go byte, then publishes `count` proposals.
+[[noreturn]] void Publisher(int member, int count, int go_fd) {
+  char go = 0;
+  if (read(go_fd, &go, 1) != 1) _exit(3);
+  try {
+    LcmBus bus(kUrl);
+    proposal_t p;
+    p.run_id = 1;
+    p.member = member;
+    p.action_dim = 6;
+    p.action.assign(6, 0.5f);
+    for (int i = 0; i < count; ++i) {
+      p.utime = WallMicros();
+      p.step = i;
+      if (!bus.Publish(ProposalChannel(member), p)) _exit(4);
+      // Paced like learners answering steps, ~1 kHz per publisher.
+      std::this_thread::sleep_for(std::chrono::microseconds(1000));
+    }
+  } catch (...) {
+    _exit(5);
+  }
+  _exit(0);
+}
+
+TEST(LcmBusUdpmTest, SixteenPublishersThousandMessagesNoneLost) {
+  constexpr int kPublishers = 16;
+  constexpr int kMessages = 1000;
+  int go_pipe[2];
+  ASSERT_EQ(pipe(go_pipe), 0);
+  // Fork before this process starts LCM threads.
+  std::vector<pid_t> children;
+  for (int m = 0; m < kPublishers; ++m) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      close(go_pipe[1]);
+      Publisher(m, kMessages, go_pipe[0]);
+    }
+    children.push_back(pid);
+  }
+  close(go_pipe[0]);
+
+  LcmBus bus(kUrl);
+  std::vector<std::set<int64_t>> seen(kPublishers);
+  int64_t total = 0;
+  bus.Subscribe<proposal_t>(kProposalChannelPattern,
+                            [&](const proposal_t& p, const std::string&) {
+                              ASSERT_GE(p.member, 0);
+                              ASSERT_LT(p.member, kPublishers);
+                              seen[p.member].insert(p.step);
+                              ++total;
+                            });
+  const char go[kPublishers] = {};
+  ASSERT_EQ(write(go_pipe[1], go, kPublishers), kPublishers);
+  close(go_pipe[1]);
+
+  const int64_t deadline = MonotonicMicros() + 30'000'000;
+  while (total < kPublishers * kMessages && MonotonicMicros() < deadline) {
+    bus.HandleTimeout(100);
+  }
+  for (pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  bus.HandlePending();
+  for (int m = 0; m < kPublishers; ++m) {
+    EXPECT_EQ(seen[m].size(), static_cast<size_t>(kMessages))
+        << "publisher " << m;
+  }
+  EXPECT_EQ(total, kPublishers * kMessages);
+  EXPECT_EQ(bus.counters().decode_errors, 0);
+}
+
+TEST(LcmBusUdpmTest, GarbageDatagramOnSubscribedChannelIsCounted) {
+  LcmBus bus(kUrl);
+  int count = 0;
+  bus.Subscribe<proposal_t>(
+      kProposalChannelPattern,
+      [&](const proposal_t&, const std::string&) { ++count; });
+  // A raw LCM packet (short header: magic, sequence, channel, payload) whose
+  // payload is garbage, sent with a plain UDP socket.
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  unsigned char ttl = 0;
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(7671);
+  inet_pton(AF_INET, "239.255.76.67", &to.sin_addr);
+  std::vector<unsigned char> packet = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 1};
+  const std::string channel = "HBF_PROPOSAL_03";
+  packet.insert(packet.end(), channel.begin(), channel.end());
+  packet.push_back(0);
+  for (int i = 0; i < 40; ++i)
+    packet.push_back(static_cast<unsigned char>(i * 7));
+  ASSERT_EQ(sendto(fd, packet.data(), packet.size(), 0,
+                   reinterpret_cast<sockaddr*>(&to), sizeof(to)),
+            static_cast<ssize_t>(packet.size()));
+  close(fd);
+  // Then a good message: it must still arrive.
+  proposal_t p;
+  p.run_id = 1;
+  p.member = 3;
+  p.action_dim = 1;
+  p.action = {0.f};
+  bus.Publish(ProposalChannel(3), p);
+  const int64_t deadline = MonotonicMicros() + 5'000'000;
+  while (count < 1 && MonotonicMicros() < deadline) bus.HandleTimeout(100);
+  bus.HandlePending();
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(bus.counters().decode_errors, 1);
+}
+
+}  // namespace
+}  // namespace hbf
