@@ -38,7 +38,8 @@ function(add_lcm_types name)
   endforeach()
   add_custom_target(${name}_gen DEPENDS ${hpps})
   add_library(${name} INTERFACE)
-  target_include_directories(${name} INTERFACE "${gen}/cpp")
+  # SYSTEM: lcm-gen output is not held to our warning flags.
+  target_include_directories(${name} SYSTEM INTERFACE "${gen}/cpp")
   target_link_libraries(${name} INTERFACE lcm::lcm)
   add_dependencies(${name} ${name}_gen)
 
