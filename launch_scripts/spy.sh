@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# lcm-spy with hbf's types, working on Java 17 (Debian's /usr/bin/lcm-spy
+# passes -Xincgc, which Java 9+ rejects).
+#
+#   launch_scripts/spy.sh [--lcm-url URL] [--build-dir DIR]
+#
+# The URL defaults to $LCM_DEFAULT_URL, else hbf's default
+# udpm://239.255.76.67:7667?ttl=0. Use the URL (port) of the run to watch.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir="$root/build"
+url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --lcm-url|-l) url=$2; shift ;;
+    --lcm-url=*) url=${1#*=} ;;
+    --build-dir) build_dir=$2; shift ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    *) echo "spy.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+types_jar="$build_dir/lcmtypes/hbf_lcmtypes.jar"
+lcm_jar=/usr/share/java/lcm.jar
+chart_jar=/usr/share/java/jchart2d.jar
+for f in "$lcm_jar:liblcm-java" "$chart_jar:libjchart2d-java"; do
+  if [ ! -f "${f%%:*}" ]; then
+    echo "spy.sh: ${f%%:*} is missing: apt-get install ${f#*:}" >&2
+    exit 1
+  fi
+done
+if [ ! -f "$types_jar" ]; then
+  echo "spy.sh: $types_jar is missing: build hbf first (launch_scripts/setup.sh)" >&2
+  exit 1
+fi
+if [ -z "${DISPLAY:-}" ]; then
+  echo "spy.sh: lcm-spy is a window and needs a display (or run it under xvfb-run)" >&2
+  exit 1
+fi
+echo "spy.sh: watching $url"
+# Spy finds the types through CLASSPATH; the IPv4 stack avoids a Java
+# multicast quirk on dual-stack hosts.
+export CLASSPATH="$types_jar"
+exec java -Djava.net.preferIPv4Stack=true -Xmx512m \
+  -cp "$lcm_jar:$chart_jar:$types_jar" lcm.spy.Spy -l "$url"
