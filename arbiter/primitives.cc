@@ -1,5 +1,6 @@
 #include "arbiter/primitives.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "arbiter/check.h"
@@ -65,13 +66,21 @@ void MeanAction(const ActionMatrix& actions, const std::vector<int>& ids,
   HBF_ARBITER_CHECK(!ids.empty());
   HBF_ARBITER_CHECK(out.size() == actions.cols());
   const int k = static_cast<int>(actions.cols());
-  for (int l = 0; l < k; ++l) out[l] = 0.0;
-  for (int id : ids) {
-    const double* row = actions.row(id).data();
-    for (int l = 0; l < k; ++l) out[l] += row[l];
-  }
   const double inv = 1.0 / static_cast<double>(ids.size());
-  for (int l = 0; l < k; ++l) out[l] *= inv;
+  for (int l = 0; l < k; ++l) {
+    double sum = 0.0;
+    double lo = actions(ids[0], l);
+    double hi = lo;
+    for (int id : ids) {
+      const double x = actions(id, l);
+      sum += x;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    // Rounding can step outside the rows' range; the mean of identical rows
+    // is then exactly that row.
+    out[l] = std::min(std::max(sum * inv, lo), hi);
+  }
 }
 
 void DataCenter(const ActionMatrix& actions, const std::vector<int>& ids,

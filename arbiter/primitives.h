@@ -28,7 +28,9 @@ struct PrimitiveWorkspace {
 // id" are written at the member's row index of an N-vector and left
 // untouched for members not in `ids`.
 
-/// Writes the mean of the rows `ids` (non-empty) to `out` (size k).
+/// Writes the mean of the rows `ids` (non-empty) to `out` (size k),
+/// clamped per dimension into the rows' [min, max] (rounding cannot step
+/// outside it; the mean of identical rows is exactly that row).
 void MeanAction(const ActionMatrix& actions, const std::vector<int>& ids,
                 Eigen::Ref<Eigen::VectorXd> out);
 
