@@ -1,1 +1,49 @@
-# sim/: see docs/architecture.md
+# sim/: the environments (see docs/environments.md) and the open-loop driver.
+
+# Debian's MuJoCo 2.2.2 package names /usr/include/libqhull_r/ among its
+# include directories, which exists only with libqhull-dev; CMake refuses a
+# missing one. MuJoCo's public headers do not need it, so drop missing paths.
+get_target_property(_mujoco_includes mujoco::mujoco
+                    INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing_includes)
+foreach(_dir IN LISTS _mujoco_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _mujoco_existing_includes "${_dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES
+  INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
+
+# The half-cheetah model travels with the binaries: configure copies it into
+# the build tree, and its folder is compiled in as the default location
+# (EnvOptions::half_cheetah_model and $HBF_MODEL_DIR override it).
+set(HBF_MODEL_DIR "${PROJECT_BINARY_DIR}/models")
+configure_file(models/half_cheetah.xml "${HBF_MODEL_DIR}/half_cheetah.xml"
+               COPYONLY)
+
+add_library(hbf_envs STATIC
+  action_limits.cc
+  cart_double_pole.cc
+  cart_pole.cc
+  env_factory.cc
+  half_cheetah.cc
+  mujoco_model.cc
+  observation_encoding.cc
+  pendulum.cc
+  state_input.cc)
+target_link_libraries(hbf_envs PUBLIC hbf_common Eigen3::Eigen mujoco::mujoco)
+target_compile_definitions(hbf_envs PRIVATE
+  HBF_DEFAULT_MODEL_DIR="${HBF_MODEL_DIR}")
+
+# The open-loop driver: library code (testable) and a thin main.
+add_library(hbf_openloop STATIC openloop.cc)
+target_link_libraries(hbf_openloop PUBLIC hbf_envs Boost::program_options)
+add_executable(hbf-openloop openloop_main.cc)
+target_link_libraries(hbf-openloop PRIVATE hbf_openloop)
+
+# The hbf-sim process: the experiment loop over LCM (library + thin main).
+add_library(hbf_sim_process STATIC sim_process.cc)
+target_link_libraries(hbf_sim_process PUBLIC hbf_run_config hbf_envs
+                      hbf_lcmtypes)
+add_executable(hbf-sim sim_main.cc)
+target_link_libraries(hbf-sim PRIVATE hbf_sim_process)
