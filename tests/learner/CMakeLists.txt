@@ -1,1 +1,22 @@
 # Tests for learner/ (see tests/CMakeLists.txt for hbf_test).
+hbf_test(activation_test SOURCES activation_test.cc LIBS hbf_learner)
+hbf_test(dense_layer_test SOURCES dense_layer_test.cc LIBS hbf_learner)
+hbf_test(adam_test SOURCES adam_test.cc LIBS hbf_learner)
+hbf_test(ddpg_config_test SOURCES ddpg_config_test.cc LIBS hbf_learner)
+hbf_test(replay_memory_test SOURCES replay_memory_test.cc LIBS hbf_learner)
+hbf_test(exploration_noise_test SOURCES exploration_noise_test.cc
+         LIBS hbf_learner)
+hbf_test(ddpg_test SOURCES ddpg_test.cc LIBS hbf_learner)
+hbf_test(ddpg_agent_test SOURCES ddpg_agent_test.cc LIBS hbf_learner)
+hbf_test(ddpg_allocation_test SOURCES ddpg_allocation_test.cc
+         LIBS hbf_learner)
+hbf_test(checkpoint_test SOURCES checkpoint_test.cc LIBS hbf_learner)
+hbf_test(single_trainer_test SOURCES single_trainer_test.cc
+         LIBS hbf_single_trainer LABELS learning TIMEOUT 300)
+# The learning check's budget (docs/learner.md gives the figures).
+target_compile_definitions(single_trainer_test PRIVATE
+  HBF_PENDULUM_STEPS=20000 HBF_PENDULUM_L1=400 HBF_PENDULUM_L2=300)
+foreach(t dense_layer_test ddpg_test ddpg_agent_test ddpg_allocation_test
+          checkpoint_test)
+  target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
+endforeach()

@@ -1,0 +1,62 @@
+// hbf-learner: one ensemble member of a run (docs/running.md).
+//   hbf-learner --member N [--lcm-url URL] [--run-id ID] [--out DIR] [--resume]
+#include <iostream>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "common/lcm_bus.h"
+#include "common/process_main.h"
+#include "common/settings.h"
+#include "common/signals.h"
+#include "learner/learner_process.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  return hbf::RunMain("hbf-learner", [&]() -> int {
+    hbf::LearnerOptions options;
+    po::options_description description(
+        "hbf-learner: joins a run announced by hbf-sim as one ensemble "
+        "member; its hyperparameters come from the run's configuration "
+        "([ddpg] and [member.N]).\noptions");
+    description.add_options()("help,h", "print this help")(
+        "member", po::value<int>(&options.member)->required(),
+        "member id, 0..N-1")(
+        "lcm-url", po::value<std::string>(&options.lcm_url)
+                       ->default_value(hbf::kDefaultLcmUrl),
+        "LCM URL of the run")(
+        "recv-buf-size",
+        po::value<int>(&options.recv_buf_size)->default_value(0),
+        "udpm receive buffer, bytes (0 = default)")(
+        "run-id", po::value<int64_t>(&options.run_id)->default_value(0),
+        "run to join (0 = the first announced)")(
+        "out", po::value<std::string>(&options.out)->default_value(""),
+        "folder for learner files (default: the run's run.out)")(
+        "join-timeout",
+        po::value<double>(&options.join_timeout_s)->default_value(0),
+        "seconds to wait for a run (0 = forever)")(
+        "resume", po::bool_switch(&options.resume),
+        "start from this member's last checkpoint in the run's checkpoint "
+        "folder, if any (rejoining a running run)");
+    po::variables_map vm;
+    try {
+      po::store(po::parse_command_line(argc, argv, description), vm);
+      if (vm.count("help") != 0) {
+        std::cout << description;
+        return hbf::kExitOk;
+      }
+      po::notify(vm);
+    } catch (const po::error& e) {
+      throw hbf::ConfigError(std::string("command line: ") + e.what());
+    }
+    if (options.member < 0 || options.member >= 64) {
+      throw hbf::ConfigError("--member " + std::to_string(options.member) +
+                             ": accepted 0..63");
+    }
+    hbf::ValidateLcmUrl(options.lcm_url);
+    hbf::InstallStopHandlers();
+    hbf::LearnerProcess learner(options);
+    return learner.Run();
+  });
+}

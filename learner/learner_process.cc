@@ -1,0 +1,453 @@
+#include "learner/learner_process.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "common/channels.h"
+#include "common/clock.h"
+#include "common/files.h"
+#include "common/lcm_bus.h"
+#include "common/process_main.h"
+#include "common/run_config.h"
+#include "common/signals.h"
+#include "hbf/checkpoint_request_t.hpp"
+#include "hbf/learner_status_t.hpp"
+#include "hbf/proposal_t.hpp"
+#include "hbf/ready_t.hpp"
+#include "hbf/run_announce_t.hpp"
+#include "hbf/run_end_t.hpp"
+#include "hbf/step_t.hpp"
+#include "learner/checkpoint.h"
+#include "learner/ddpg_agent.h"
+
+namespace hbf {
+
+namespace {
+
+constexpr int64_t kReadyPeriodUs = 1'000'000;
+
+enum LearnerState : int8_t {
+  kWaiting = 0,
+  kReady = 1,
+  kRunning = 2,
+  kFinished = 3
+};
+
+bool FileExists(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0;
+}
+
+std::string HostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
+  return name;
+}
+
+bool ValidTag(const std::string& tag) {
+  if (tag.empty() || tag.size() > 64) return false;
+  for (char c : tag) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                    (c >= '0' && c <= '9') || c == '-' || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+class LearnerProcess::Impl {
+ public:
+  explicit Impl(LearnerOptions options) : options_(std::move(options)) {}
+  ~Impl() { StopHeartbeat(); }
+  int Run();
+
+ private:
+  void JoinRun();
+  void BuildAgent();
+  void Subscribe();
+  void OnStep(const step_t& msg);
+  void EndEpisode(const step_t& msg);
+  void Checkpoint(const std::string& path);
+  void UpdateSnapshot();
+  void StartHeartbeat();
+  void StopHeartbeat();
+  void HeartbeatLoop();
+
+  LearnerOptions options_;
+  std::unique_ptr<LcmBus> bus_;
+  std::optional<run_announce_t> announce_;
+  RunConfig config_;
+  MemberConfig member_;
+  std::unique_ptr<DdpgAgent> agent_;
+  int obs_dim_ = 0;
+  int action_dim_ = 0;
+  std::string out_;
+
+  // Step handling.
+  SequenceTracker steps_;
+  int64_t ignored_ = 0;
+  bool wrong_dims_reported_ = false;
+  int64_t sim_seen_us_ = 0;
+  int64_t idle_since_us_ = 0;  // when the learner last finished working
+  bool ended_ = false;
+  int64_t episode_updates_start_ = 0;
+  int64_t episode_steps_ = 0;
+  Eigen::VectorXd obs_, prev_obs_, prev_action_;
+  std::unique_ptr<CsvWriter> episodes_csv_;
+
+  // Heartbeat, published from its own thread.
+  std::mutex snapshot_mutex_;
+  learner_status_t snapshot_;
+  std::atomic<bool> heartbeat_stop_{false};
+  std::condition_variable heartbeat_wake_;
+  std::thread heartbeat_;
+  std::atomic<int8_t> state_{kWaiting};
+  int64_t last_ready_us_ = 0;
+};
+
+LearnerProcess::LearnerProcess(LearnerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+LearnerProcess::~LearnerProcess() = default;
+
+int LearnerProcess::Run() { return impl_->Run(); }
+
+void LearnerProcess::Impl::JoinRun() {
+  bus_->Subscribe<run_announce_t>(
+      kRunChannel,
+      [this](const run_announce_t& msg, const std::string&) {
+        if (options_.run_id != 0 && msg.run_id != options_.run_id) return;
+        if (announce_ && msg.run_id != announce_->run_id) return;
+        if (!announce_) announce_ = msg;
+        sim_seen_us_ = MonotonicMicros();
+      },
+      /*filter_run=*/false);
+  std::fprintf(stderr, "[learner %d] waiting for a run on %s\n",
+               options_.member, bus_->url().c_str());
+  const int64_t deadline =
+      options_.join_timeout_s > 0
+          ? MonotonicMicros() +
+                static_cast<int64_t>(options_.join_timeout_s * 1e6)
+          : INT64_MAX;
+  while (!announce_ && !StopRequested()) {
+    bus_->HandleTimeout(100);
+    if (MonotonicMicros() > deadline) {
+      throw std::runtime_error("no run announced within " +
+                               FormatShort(options_.join_timeout_s) + " s");
+    }
+  }
+  if (!announce_) return;
+  config_ = ParseEffectiveConfig(announce_->config_text);
+  if (options_.member >= config_.num_members()) {
+    throw std::invalid_argument(
+        "member " + std::to_string(options_.member) + " is not in run " +
+        std::to_string(announce_->run_id) + ", which has members 0.." +
+        std::to_string(config_.num_members() - 1));
+  }
+  bus_->SetRunFilter(announce_->run_id);
+  member_ = config_.members[static_cast<size_t>(options_.member)];
+  out_ = options_.out.empty() ? config_.out : options_.out;
+}
+
+void LearnerProcess::Impl::BuildAgent() {
+  const run_announce_t& a = *announce_;
+  obs_dim_ = a.observation_dim;
+  action_dim_ = a.action_dim;
+  if (obs_dim_ < 1 || obs_dim_ > kMaxObservationDim || action_dim_ < 1 ||
+      action_dim_ > kMaxActionDim ||
+      static_cast<int>(a.action_min.size()) != action_dim_ ||
+      static_cast<int>(a.action_max.size()) != action_dim_) {
+    throw std::invalid_argument("inconsistent run announcement (observation " +
+                                std::to_string(obs_dim_) + ", action " +
+                                std::to_string(action_dim_) + ")");
+  }
+  Eigen::VectorXd lo(action_dim_), hi(action_dim_);
+  for (int i = 0; i < action_dim_; ++i) {
+    lo[i] = a.action_min[static_cast<size_t>(i)];
+    hi[i] = a.action_max[static_cast<size_t>(i)];
+  }
+  agent_ = std::make_unique<DdpgAgent>(member_.ddpg, obs_dim_, lo, hi,
+                                       MemberSeed(config_, options_.member),
+                                       config_.replay_seed);
+  std::string source = "from scratch";
+  const std::string own = MemberCheckpointPath(config_, options_.member);
+  try {
+    if (!member_.checkpoint.empty()) {
+      LoadCheckpoint(member_.checkpoint, agent_.get());
+      source = "from " + member_.checkpoint;
+    } else if (options_.resume && FileExists(own)) {
+      LoadCheckpoint(own, agent_.get());
+      source = "from its last checkpoint " + own;
+    }
+  } catch (const std::runtime_error& e) {
+    // A checkpoint that does not fit is bad input, not a run-time failure.
+    throw std::invalid_argument("member " + std::to_string(options_.member) +
+                                ": " + e.what());
+  }
+  agent_->set_learning(member_.learning);
+  obs_.resize(obs_dim_);
+  prev_obs_.resize(obs_dim_);
+  prev_action_.resize(action_dim_);
+  MakeDirectories(out_);
+  MakeDirectories(config_.checkpoint_dir);
+  char name[32];
+  std::snprintf(name, sizeof(name), "/learner_%02d.csv", options_.member);
+  episodes_csv_ = std::make_unique<CsvWriter>(
+      out_ + name,
+      std::vector<std::string>{"episode", "test", "steps", "updates",
+                               "critic_loss", "mean_q", "update_us",
+                               "replay_size", "nonfinite", "diverged"});
+  std::fprintf(stderr,
+               "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
+               "%s\n",
+               options_.member, static_cast<long long>(a.run_id),
+               a.env.c_str(), member_.ddpg.layer1, member_.ddpg.layer2,
+               GetDdpgConfigValue(member_.ddpg, "activation").c_str(),
+               member_.learning ? "on" : "off", source.c_str());
+}
+
+void LearnerProcess::Impl::UpdateSnapshot() {
+  const LearnerStats& stats = agent_->stats();
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  snapshot_.run_id = announce_->run_id;
+  snapshot_.member = options_.member;
+  snapshot_.last_step = steps_.last();
+  snapshot_.transitions = stats.transitions;
+  snapshot_.updates = stats.updates;
+  snapshot_.replay_size = static_cast<int64_t>(agent_->memory().size());
+  snapshot_.critic_loss = stats.MeanCriticLoss();
+  snapshot_.actor_q = stats.MeanQ();
+  snapshot_.update_us =
+      stats.window_updates > 0
+          ? 1e6 * stats.window_update_s / stats.window_updates
+          : 0.0;
+  snapshot_.nonfinite = stats.nonfinite;
+  snapshot_.ignored = ignored_;
+}
+
+void LearnerProcess::Impl::HeartbeatLoop() {
+  const auto period = std::chrono::microseconds(
+      static_cast<int64_t>(1e6 / std::max(1.0, config_.heartbeat_hz)));
+  std::mutex wait_mutex;
+  while (!heartbeat_stop_) {
+    learner_status_t msg;
+    {
+      std::lock_guard<std::mutex> lock(snapshot_mutex_);
+      msg = snapshot_;
+    }
+    msg.utime = WallMicros();
+    msg.state = state_.load();
+    bus_->Publish(LearnerStatusChannel(options_.member), msg);
+    std::unique_lock<std::mutex> lock(wait_mutex);
+    heartbeat_wake_.wait_for(lock, period, [this] { return heartbeat_stop_.load(); });
+  }
+}
+
+void LearnerProcess::Impl::StartHeartbeat() {
+  UpdateSnapshot();
+  heartbeat_ = std::thread([this] { HeartbeatLoop(); });
+}
+
+void LearnerProcess::Impl::StopHeartbeat() {
+  if (!heartbeat_.joinable()) return;
+  heartbeat_stop_ = true;
+  heartbeat_wake_.notify_all();
+  heartbeat_.join();
+}
+
+void LearnerProcess::Impl::OnStep(const step_t& msg) {
+  sim_seen_us_ = MonotonicMicros();
+  if (msg.observation_dim != obs_dim_ || msg.action_dim != action_dim_ ||
+      static_cast<int>(msg.observation.size()) != obs_dim_ ||
+      static_cast<int>(msg.prev_observation.size()) != obs_dim_ ||
+      static_cast<int>(msg.prev_action.size()) != action_dim_) {
+    ignored_++;
+    if (!wrong_dims_reported_) {
+      wrong_dims_reported_ = true;
+      std::fprintf(stderr,
+                   "[learner %d] ignoring step %lld: dimensions (%d, %d) "
+                   "differ from the run's (%d, %d)\n",
+                   options_.member, static_cast<long long>(msg.step),
+                   msg.observation_dim, msg.action_dim, obs_dim_, action_dim_);
+    }
+    return;
+  }
+  const SequenceTracker::Verdict verdict = steps_.Observe(msg.step);
+  if (verdict == SequenceTracker::Verdict::kDuplicate ||
+      verdict == SequenceTracker::Verdict::kOld) {
+    ignored_++;
+    return;
+  }
+  state_ = kRunning;
+  const int64_t start = MonotonicMicros();
+  for (int i = 0; i < obs_dim_; ++i) {
+    obs_[i] = msg.observation[static_cast<size_t>(i)];
+  }
+  if (msg.episode_step == 0) {
+    agent_->EpisodeStart();
+    episode_updates_start_ = agent_->stats().updates;
+    episode_steps_ = 0;
+  }
+  // 1. The proposal for the new observation, before any training on the
+  //    previous transition (the original order).
+  if (msg.needs_action) {
+    const Eigen::VectorXd action = agent_->Act(obs_, /*explore=*/!msg.test);
+    proposal_t proposal;
+    proposal.run_id = announce_->run_id;
+    proposal.step = msg.step;
+    proposal.member = options_.member;
+    proposal.test = msg.test;
+    proposal.action_dim = action_dim_;
+    proposal.action.resize(static_cast<size_t>(action_dim_));
+    for (int i = 0; i < action_dim_; ++i) {
+      proposal.action[static_cast<size_t>(i)] = static_cast<float>(action[i]);
+    }
+    proposal.compute_us =
+        static_cast<int32_t>(MonotonicMicros() - start);
+    proposal.utime = WallMicros();
+    bus_->Publish(ProposalChannel(options_.member), proposal);
+  }
+  // 2. Store the shared transition and train (learning episodes only).
+  if (msg.has_transition && !msg.test) {
+    for (int i = 0; i < obs_dim_; ++i) {
+      prev_obs_[i] = msg.prev_observation[static_cast<size_t>(i)];
+    }
+    for (int i = 0; i < action_dim_; ++i) {
+      prev_action_[i] = msg.prev_action[static_cast<size_t>(i)];
+    }
+    if (std::isfinite(msg.reward)) {
+      agent_->Observe(prev_obs_, prev_action_, msg.reward, obs_, msg.absorbing);
+      agent_->Train();
+    } else {
+      ignored_++;  // a non-finite reward is never learned from
+    }
+  }
+  if (msg.has_transition) episode_steps_++;
+  if (!msg.needs_action) EndEpisode(msg);
+  UpdateSnapshot();
+  idle_since_us_ = MonotonicMicros();
+}
+
+void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
+  const LearnerStats& stats = agent_->stats();
+  episodes_csv_->WriteRow(
+      {std::to_string(msg.episode), msg.test ? "1" : "0",
+       std::to_string(episode_steps_),
+       std::to_string(stats.updates - episode_updates_start_),
+       FormatShort(stats.MeanCriticLoss()), FormatShort(stats.MeanQ()),
+       FormatShort(stats.window_updates > 0
+                       ? 1e6 * stats.window_update_s / stats.window_updates
+                       : 0.0),
+       std::to_string(agent_->memory().size()),
+       std::to_string(stats.nonfinite), stats.diverged ? "1" : "0"});
+  agent_->ResetWindowStats();
+}
+
+void LearnerProcess::Impl::Checkpoint(const std::string& path) {
+  try {
+    SaveCheckpoint(*agent_, path, config_.save_replay);
+    std::fprintf(stderr, "[learner %d] checkpoint %s\n", options_.member,
+                 path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "[learner %d] checkpoint failed: %s\n",
+                 options_.member, e.what());
+  }
+}
+
+void LearnerProcess::Impl::Subscribe() {
+  bus_->Subscribe<step_t>(kStepChannel,
+                          [this](const step_t& msg, const std::string&) {
+                            OnStep(msg);
+                          });
+  bus_->Subscribe<run_end_t>(kRunEndChannel,
+                             [this](const run_end_t&, const std::string&) {
+                               ended_ = true;
+                             });
+  bus_->Subscribe<checkpoint_request_t>(
+      kCheckpointChannel,
+      [this](const checkpoint_request_t& msg, const std::string&) {
+        if (msg.member != -1 && msg.member != options_.member) return;
+        if (!ValidTag(msg.tag)) {
+          ignored_++;
+          return;
+        }
+        char name[96];
+        std::snprintf(name, sizeof(name), "/member_%02d.%s.ckpt",
+                      options_.member, msg.tag.c_str());
+        Checkpoint(config_.checkpoint_dir + name);
+      });
+}
+
+int LearnerProcess::Impl::Run() {
+  bus_ = std::make_unique<LcmBus>(options_.lcm_url,
+                                  options_.recv_buf_size > 0
+                                      ? options_.recv_buf_size
+                                      : kDefaultReceiveBufferBytes);
+  JoinRun();
+  if (!announce_) return kExitStopped;
+  BuildAgent();
+  Subscribe();
+  state_ = kReady;
+  StartHeartbeat();
+  sim_seen_us_ = idle_since_us_ = MonotonicMicros();
+
+  std::string outcome = "completed";
+  int code = kExitOk;
+  while (!ended_) {
+    if (StopRequested()) {
+      outcome = "stopped by signal " + std::to_string(StopSignal());
+      code = kExitStopped;
+      break;
+    }
+    bus_->HandleTimeout(20);
+    const int64_t now = MonotonicMicros();
+    if (state_ == kReady && now - last_ready_us_ >= kReadyPeriodUs) {
+      // Repeated until the first step: a lost ready must not stall a start.
+      last_ready_us_ = now;
+      ready_t ready;
+      ready.utime = WallMicros();
+      ready.run_id = announce_->run_id;
+      ready.role = 1;
+      ready.member = options_.member;
+      ready.pid = static_cast<int32_t>(::getpid());
+      ready.host = HostName();
+      bus_->Publish(kReadyChannel, ready);
+    }
+    // Silence is measured from whichever is later, the sim's last message
+    // or the end of this learner's own work (training is not silence).
+    const double silent_s =
+        (now - std::max(sim_seen_us_, idle_since_us_)) * 1e-6;
+    if (silent_s > config_.peer_timeout_s) {
+      outcome = "sim lost: silent for " + FormatShort(silent_s, 3) + " s";
+      code = kExitFailure;
+      break;
+    }
+  }
+  state_ = kFinished;
+  Checkpoint(MemberCheckpointPath(config_, options_.member));
+  UpdateSnapshot();
+  StopHeartbeat();
+  std::fprintf(stderr,
+               "[learner %d] %s: %lld transitions, %lld updates, %lld "
+               "non-finite, %lld ignored, %lld step gaps\n",
+               options_.member, outcome.c_str(),
+               static_cast<long long>(agent_->stats().transitions),
+               static_cast<long long>(agent_->stats().updates),
+               static_cast<long long>(agent_->stats().nonfinite),
+               static_cast<long long>(ignored_),
+               static_cast<long long>(steps_.gaps()));
+  return code;
+}
+
+}  // namespace hbf

@@ -1,0 +1,172 @@
+#include "learner/single_trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include "common/files.h"
+#include "common/random.h"
+#include "learner/checkpoint.h"
+#include "learner/ddpg_agent.h"
+#include "sim/env_factory.h"
+
+namespace hbf {
+namespace {
+
+// Streams derived from the run seed.
+constexpr uint64_t kEnvStream = 10;
+constexpr uint64_t kMemberStream = 11;
+constexpr uint64_t kReplayStream = 12;
+
+}  // namespace
+
+double SingleTrainerResult::MeanLastTestReturns(int n) const {
+  if (tests.empty() || n <= 0) return 0;
+  const size_t count = std::min(tests.size(), static_cast<size_t>(n));
+  double sum = 0;
+  for (size_t i = tests.size() - count; i < tests.size(); ++i) {
+    sum += tests[i].test_return;
+  }
+  return sum / static_cast<double>(count);
+}
+
+SingleTrainerResult RunSingleTrainer(const SingleTrainerOptions& options) {
+  if (options.steps < 0) {
+    throw std::invalid_argument("steps must be >= 0");
+  }
+  DdpgConfig config = options.ddpg;
+  if (options.grl_compat) config.grl_target_init = true;
+  EnvOptions env_options;
+  env_options.grl_compat = options.grl_compat;
+  std::unique_ptr<Environment> env = MakeEnvironment(options.env, env_options);
+  const EnvSpec& spec = env->Spec();
+  env->Seed(Rng::Derived(options.seed, kEnvStream).NextU64());
+  DdpgAgent agent(config, spec.encoded_dim, spec.action_min, spec.action_max,
+                  Rng::Derived(options.seed, kMemberStream).NextU64(),
+                  Rng::Derived(options.seed, kReplayStream).NextU64());
+  if (!options.checkpoint_in.empty()) {
+    LoadCheckpoint(options.checkpoint_in, &agent);
+  }
+  agent.set_learning(options.learning);
+
+  std::unique_ptr<CsvWriter> results;
+  std::unique_ptr<CsvWriter> episodes;
+  if (!options.out_dir.empty()) {
+    MakeDirectories(options.out_dir);
+    std::string ini = "[run]\nenv = " + options.env +
+                      "\nsteps = " + std::to_string(options.steps) +
+                      "\nseed = " + std::to_string(options.seed) +
+                      "\ngrl_compat = " + (options.grl_compat ? "1" : "0") +
+                      "\nlearning = " + (options.learning ? "1" : "0") +
+                      "\ncheckpoint_in = " + options.checkpoint_in +
+                      "\n\n[ddpg]\n";
+    for (const auto& [key, value] : DdpgConfigEntries(config)) {
+      ini += key + " = " + value + "\n";
+    }
+    WriteFileAtomically(options.out_dir + "/config.ini", ini);
+    results = std::make_unique<CsvWriter>(
+        options.out_dir + "/results.csv",
+        std::vector<std::string>{"learning_episodes", "learning_steps",
+                                 "test_return", "wall_s"});
+    episodes = std::make_unique<CsvWriter>(
+        options.out_dir + "/episodes.csv",
+        std::vector<std::string>{"episode", "test", "steps", "return",
+                                 "absorbed", "learning_episodes",
+                                 "learning_steps", "wall_s"});
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                         start)
+        .count();
+  };
+  SingleTrainerResult result;
+  double last_progress = 0;
+  int64_t last_progress_steps = 0;
+  for (int64_t e = 0; result.learning_steps < options.steps; ++e) {
+    const bool test = e % 11 == 10;
+    env->Reset(test);
+    agent.EpisodeStart();
+    Eigen::VectorXd obs = env->EncodedObservation();
+    Eigen::VectorXd action = agent.Act(obs, /*explore=*/!test);
+    double episode_return = 0;
+    int steps = 0;
+    bool absorbed = false;
+    while (true) {
+      const StepResult step = env->Step(action);
+      ++steps;
+      if (!test) ++result.learning_steps;
+      episode_return += step.reward;
+      Eigen::VectorXd next_obs = env->EncodedObservation();
+      if (step.absorbing) {
+        absorbed = true;
+        if (!test) {
+          agent.Observe(obs, action, step.reward, next_obs, true);
+          agent.Train();
+        }
+        break;
+      }
+      // The original order: the next action first (also at a timeout,
+      // where it is not executed), then store and train.
+      Eigen::VectorXd next_action = agent.Act(next_obs, !test);
+      if (!test) {
+        agent.Observe(obs, action, step.reward, next_obs, false);
+        agent.Train();
+      }
+      if (step.timeout) break;
+      obs = std::move(next_obs);
+      action = std::move(next_action);
+    }
+    if (!test) ++result.learning_episodes;
+    const double now = wall();
+    if (episodes) {
+      episodes->WriteRow({std::to_string(e), test ? "1" : "0",
+                          std::to_string(steps), FormatExact(episode_return),
+                          absorbed ? "1" : "0",
+                          std::to_string(result.learning_episodes),
+                          std::to_string(result.learning_steps),
+                          FormatShort(now)});
+    }
+    if (test) {
+      TestResult row{result.learning_episodes, result.learning_steps,
+                     episode_return, now};
+      result.tests.push_back(row);
+      if (results) {
+        results->WriteRow({std::to_string(row.learning_episodes),
+                           std::to_string(row.learning_steps),
+                           FormatExact(row.test_return), FormatShort(now)});
+      }
+    }
+    if (options.progress != nullptr &&
+        (now - last_progress >= options.progress_interval_s ||
+         result.learning_steps >= options.steps)) {
+      const double rate = (result.learning_steps - last_progress_steps) /
+                          std::max(now - last_progress, 1e-9);
+      *options.progress << "steps " << result.learning_steps << "/"
+                        << options.steps << "  episodes " << e + 1
+                        << "  last test return "
+                        << (result.tests.empty()
+                                ? std::string("-")
+                                : FormatShort(result.tests.back().test_return))
+                        << "  " << FormatShort(rate, 4) << " steps/s"
+                        << "  updates " << agent.stats().updates
+                        << (agent.diverged() ? "  DIVERGED" : "") << std::endl;
+      last_progress = now;
+      last_progress_steps = result.learning_steps;
+    }
+  }
+  result.updates = agent.stats().updates;
+  result.diverged = agent.diverged();
+  result.wall_s = wall();
+  if (!options.out_dir.empty()) {
+    SaveCheckpoint(agent, options.out_dir + "/checkpoint.bin",
+                   options.save_replay);
+  }
+  return result;
+}
+
+}  // namespace hbf

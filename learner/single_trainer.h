@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "learner/ddpg_config.h"
+
+namespace hbf {
+
+/// What hbf-train-single runs: one DDPG learner on one environment,
+/// in-process, with the ensemble's experiment protocol.
+struct SingleTrainerOptions {
+  std::string env = "pendulum";  // a name MakeEnvironment accepts
+  int64_t steps = 100000;        // learning steps (checked at episode start)
+  uint64_t seed = 0;             // run seed: environment, member and replay
+  std::string out_dir;           // results folder; empty = write nothing
+  bool grl_compat = false;       // the original's quirks (env and targets)
+  DdpgConfig ddpg;
+  std::string checkpoint_in;     // start from this checkpoint if not empty
+  bool learning = true;          // false: act (with noise) but never train
+  bool save_replay = false;      // include the replay memory in the checkpoint
+  std::ostream* progress = nullptr;  // progress lines; null = silent
+  double progress_interval_s = 5.0;  // wall seconds between progress lines
+};
+
+/// One test episode's row of results.csv.
+struct TestResult {
+  int64_t learning_episodes = 0;
+  int64_t learning_steps = 0;
+  double test_return = 0;
+  double wall_s = 0;
+};
+
+/// What a run returns.
+struct SingleTrainerResult {
+  std::vector<TestResult> tests;
+  int64_t learning_steps = 0;
+  int64_t learning_episodes = 0;
+  int64_t updates = 0;
+  bool diverged = false;
+  double wall_s = 0;
+  /// Mean of the last `n` test returns (all of them if fewer).
+  double MeanLastTestReturns(int n) const;
+};
+
+/// Runs the protocol: episode e is a test episode when e % 11 == 10 (no
+/// noise, no learning), the others learn; a new episode starts while fewer
+/// than `steps` learning steps are done, so the last one completes.
+/// Timeouts bootstrap, failures are absorbing. With out_dir set, writes
+/// results.csv (one row per test episode), episodes.csv (one row per
+/// episode), config.ini and, at the end, checkpoint.bin. Throws
+/// std::invalid_argument for bad options and std::runtime_error for files.
+SingleTrainerResult RunSingleTrainer(const SingleTrainerOptions& options);
+
+}  // namespace hbf

@@ -1,0 +1,77 @@
+// hbf-train-single: one DDPG learner against one environment, in-process
+// (the paper's "single policy" baseline). See docs/learner.md.
+
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "learner/ddpg_config.h"
+#include "learner/single_trainer.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  hbf::SingleTrainerOptions options;
+  po::options_description desc("hbf-train-single options");
+  desc.add_options()("help", "print this help")(
+      "env", po::value<std::string>(&options.env)->default_value("pendulum"),
+      "environment: pendulum, cart_pole, cart_double_pole, half_cheetah")(
+      "steps", po::value<int64_t>(&options.steps)->default_value(100000),
+      "learning steps (checked at episode start)")(
+      "seed", po::value<uint64_t>(&options.seed)->default_value(0),
+      "run seed")("out", po::value<std::string>(&options.out_dir),
+                  "results folder (results.csv, episodes.csv, checkpoint)")(
+      "grl-compat", po::bool_switch(&options.grl_compat),
+      "reproduce the original code's quirks")(
+      "checkpoint-in", po::value<std::string>(&options.checkpoint_in),
+      "start from this checkpoint")(
+      "no-learning", "act but never train (e.g. a loaded checkpoint)")(
+      "save-replay", po::bool_switch(&options.save_replay),
+      "include the replay memory in the final checkpoint");
+  const hbf::DdpgConfig defaults;
+  for (const auto& key : hbf::DdpgConfigKeys()) {
+    desc.add_options()(
+        key.c_str(),
+        po::value<std::string>()->default_value(
+            hbf::GetDdpgConfigValue(defaults, key)),
+        ("DDPG " + key).c_str());
+  }
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    options.learning = vm.count("no-learning") == 0;
+    for (const auto& key : hbf::DdpgConfigKeys()) {
+      hbf::SetDdpgConfigValue(&options.ddpg, key,
+                              vm[key].as<std::string>());
+    }
+    hbf::ValidateOrThrow(options.ddpg);
+  } catch (const std::exception& e) {
+    std::cerr << "hbf-train-single: " << e.what() << "\n"
+              << "(run with --help for the options)\n";
+    return 2;
+  }
+  options.progress = &std::cout;
+  try {
+    const hbf::SingleTrainerResult result = hbf::RunSingleTrainer(options);
+    std::cout << "done: " << result.learning_steps << " learning steps, "
+              << result.learning_episodes << " learning episodes, "
+              << result.updates << " updates, "
+              << result.tests.size() << " test episodes, mean of the last 10 "
+              << "test returns " << result.MeanLastTestReturns(10)
+              << (result.diverged ? " (diverged)" : "") << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hbf-train-single: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hbf-train-single: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,94 @@
+#include "learner/dense_layer.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/random.h"
+
+namespace hbf {
+namespace {
+
+// L = sum(c .* y) in double, for finite differences.
+double Loss(const DenseLayer& layer, const Eigen::VectorXf& params,
+            const Eigen::MatrixXf& x, const Eigen::MatrixXf& c) {
+  Eigen::MatrixXf y(layer.units(), x.cols());
+  layer.Forward(params, x, y);
+  return (y.cast<double>().array() * c.cast<double>().array()).sum();
+}
+
+class DenseLayerGradientTest : public ::testing::TestWithParam<Activation> {};
+
+TEST_P(DenseLayerGradientTest, MatchesFiniteDifferences) {
+  const Activation activation = GetParam();
+  const int inputs = 5, units = 4, batch = 3;
+  const DenseLayer layer(inputs, units, activation, /*offset=*/7);
+  Rng rng(42);
+  Eigen::VectorXf params(7 + layer.parameter_count() + 3);
+  for (int i = 0; i < params.size(); ++i) {
+    params[i] = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  Eigen::MatrixXf x(inputs, batch), c(units, batch);
+  for (int i = 0; i < x.size(); ++i) x(i) = float(rng.Uniform(-1, 1));
+  for (int i = 0; i < c.size(); ++i) c(i) = float(rng.Uniform(-1, 1));
+
+  Eigen::MatrixXf y(units, batch);
+  layer.Forward(params, x, y);
+  Eigen::MatrixXf dz = c;
+  layer.ActivationBackward(y, dz);
+  Eigen::VectorXf grads = Eigen::VectorXf::Zero(params.size());
+  layer.ParameterGradients(x, dz, &grads);
+  Eigen::MatrixXf dx(inputs, batch);
+  layer.InputGradients(params, dz, 0, inputs, dx);
+  Eigen::MatrixXf dx_part(2, batch);
+  layer.InputGradients(params, dz, 3, 2, dx_part);
+  EXPECT_TRUE(dx_part.isApprox(dx.bottomRows(2)));
+
+  const float h = 1e-3f;
+  for (int k = 7; k < 7 + layer.parameter_count(); ++k) {
+    Eigen::VectorXf plus = params, minus = params;
+    plus[k] += h;
+    minus[k] -= h;
+    const double fd = (Loss(layer, plus, x, c) - Loss(layer, minus, x, c)) /
+                      (double(plus[k]) - double(minus[k]));
+    EXPECT_NEAR(grads[k], fd, 2e-3 + 2e-3 * std::abs(fd)) << "param " << k;
+  }
+  // Parameters outside the layer are not touched.
+  EXPECT_EQ(grads.head(7).squaredNorm(), 0);
+  for (int k = 0; k < x.size(); ++k) {
+    Eigen::MatrixXf plus = x, minus = x;
+    plus(k) += h;
+    minus(k) -= h;
+    const double fd = (Loss(layer, params, plus, c) -
+                       Loss(layer, params, minus, c)) /
+                      (double(plus(k)) - double(minus(k)));
+    EXPECT_NEAR(dx(k), fd, 2e-3 + 2e-3 * std::abs(fd)) << "input " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllActivations, DenseLayerGradientTest,
+    ::testing::Values(Activation::kRelu, Activation::kSoftmax,
+                      Activation::kTanh, Activation::kSigmoid,
+                      Activation::kElu, Activation::kLinear),
+    [](const ::testing::TestParamInfo<Activation>& param_info) {
+      return ActivationName(param_info.param);
+    });
+
+TEST(DenseLayerTest, GlorotInit) {
+  const DenseLayer layer(300, 100, Activation::kRelu, 0);
+  Eigen::VectorXf params = Eigen::VectorXf::Constant(layer.parameter_count(), 5);
+  Rng rng(1);
+  layer.InitGlorot(&params, &rng);
+  const double limit = std::sqrt(6.0 / 400.0);
+  const auto w = layer.Weights(params);
+  EXPECT_LE(w.maxCoeff(), limit);
+  EXPECT_GE(w.minCoeff(), -limit);
+  // Uniform on +-limit has variance limit^2 / 3.
+  const double var = w.cast<double>().squaredNorm() / w.size();
+  EXPECT_NEAR(var, limit * limit / 3, 0.05 * limit * limit / 3);
+  EXPECT_EQ(layer.Biases(params).squaredNorm(), 0);
+}
+
+}  // namespace
+}  // namespace hbf
