@@ -15,7 +15,7 @@
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return hbf::RunMain("hbf-arbiter", [&]() {
+  return hbf::RunMain("hbf-arbiter", [&]() -> int {
     hbf::ArbiterOptions options;
     po::options_description description(
         "hbf-arbiter: joins a run announced by hbf-sim and arbitrates its "
