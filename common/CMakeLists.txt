@@ -17,3 +17,9 @@ add_library(hbf_common STATIC
 target_include_directories(hbf_common PUBLIC "${PROJECT_BINARY_DIR}/generated")
 target_link_libraries(hbf_common PUBLIC Eigen3::Eigen lcm::lcm
                       Boost::program_options Threads::Threads)
+
+# The run configuration ties the components' settings together; it links
+# the component libraries, so it is a library of its own.
+add_library(hbf_run_config STATIC run_config.cc)
+target_link_libraries(hbf_run_config PUBLIC hbf_common hbf_learner hbf_arbiter
+                      hbf_envs)

@@ -22,10 +22,10 @@ int main(int argc, char** argv) {
         "([ddpg] and [member.N]).\noptions");
     description.add_options()("help,h", "print this help")(
         "member", po::value<int>(&options.member)->required(),
-        "member id, 0..N-1")(
-        "lcm-url", po::value<std::string>(&options.lcm_url)
-                       ->default_value(hbf::kDefaultLcmUrl),
-        "LCM URL of the run")(
+        "member id, 0..N-1")("lcm-url",
+                             po::value<std::string>(&options.lcm_url)
+                                 ->default_value(hbf::kDefaultLcmUrl),
+                             "LCM URL of the run")(
         "recv-buf-size",
         po::value<int>(&options.recv_buf_size)->default_value(0),
         "udpm receive buffer, bytes (0 = default)")(

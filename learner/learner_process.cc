@@ -211,8 +211,8 @@ void LearnerProcess::Impl::BuildAgent() {
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
                "%s\n",
-               options_.member, static_cast<long long>(a.run_id),
-               a.env.c_str(), member_.ddpg.layer1, member_.ddpg.layer2,
+               options_.member, static_cast<long long>(a.run_id), a.env.c_str(),
+               member_.ddpg.layer1, member_.ddpg.layer2,
                GetDdpgConfigValue(member_.ddpg, "activation").c_str(),
                member_.learning ? "on" : "off", source.c_str());
 }
@@ -228,10 +228,9 @@ void LearnerProcess::Impl::UpdateSnapshot() {
   snapshot_.replay_size = static_cast<int64_t>(agent_->memory().size());
   snapshot_.critic_loss = stats.MeanCriticLoss();
   snapshot_.actor_q = stats.MeanQ();
-  snapshot_.update_us =
-      stats.window_updates > 0
-          ? 1e6 * stats.window_update_s / stats.window_updates
-          : 0.0;
+  snapshot_.update_us = stats.window_updates > 0
+                            ? 1e6 * stats.window_update_s / stats.window_updates
+                            : 0.0;
   snapshot_.nonfinite = stats.nonfinite;
   snapshot_.ignored = ignored_;
 }
@@ -250,7 +249,8 @@ void LearnerProcess::Impl::HeartbeatLoop() {
     msg.state = state_.load();
     bus_->Publish(LearnerStatusChannel(options_.member), msg);
     std::unique_lock<std::mutex> lock(wait_mutex);
-    heartbeat_wake_.wait_for(lock, period, [this] { return heartbeat_stop_.load(); });
+    heartbeat_wake_.wait_for(lock, period,
+                             [this] { return heartbeat_stop_.load(); });
   }
 }
 
@@ -313,8 +313,7 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
     for (int i = 0; i < action_dim_; ++i) {
       proposal.action[static_cast<size_t>(i)] = static_cast<float>(action[i]);
     }
-    proposal.compute_us =
-        static_cast<int32_t>(MonotonicMicros() - start);
+    proposal.compute_us = static_cast<int32_t>(MonotonicMicros() - start);
     proposal.utime = WallMicros();
     bus_->Publish(ProposalChannel(options_.member), proposal);
   }
@@ -349,8 +348,8 @@ void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
        FormatShort(stats.window_updates > 0
                        ? 1e6 * stats.window_update_s / stats.window_updates
                        : 0.0),
-       std::to_string(agent_->memory().size()),
-       std::to_string(stats.nonfinite), stats.diverged ? "1" : "0"});
+       std::to_string(agent_->memory().size()), std::to_string(stats.nonfinite),
+       stats.diverged ? "1" : "0"});
   agent_->ResetWindowStats();
 }
 
@@ -366,14 +365,12 @@ void LearnerProcess::Impl::Checkpoint(const std::string& path) {
 }
 
 void LearnerProcess::Impl::Subscribe() {
-  bus_->Subscribe<step_t>(kStepChannel,
-                          [this](const step_t& msg, const std::string&) {
-                            OnStep(msg);
-                          });
-  bus_->Subscribe<run_end_t>(kRunEndChannel,
-                             [this](const run_end_t&, const std::string&) {
-                               ended_ = true;
-                             });
+  bus_->Subscribe<step_t>(
+      kStepChannel,
+      [this](const step_t& msg, const std::string&) { OnStep(msg); });
+  bus_->Subscribe<run_end_t>(
+      kRunEndChannel,
+      [this](const run_end_t&, const std::string&) { ended_ = true; });
   bus_->Subscribe<checkpoint_request_t>(
       kCheckpointChannel,
       [this](const checkpoint_request_t& msg, const std::string&) {

@@ -1,0 +1,208 @@
+#include "common/run_config.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "common/channels.h"
+#include "common/clock.h"
+#include "common/lcm_bus.h"
+#include "common/random.h"
+
+namespace hbf {
+
+namespace {
+
+std::string MemberKey(int member, const std::string& key) {
+  return "member." + std::to_string(member) + "." + key;
+}
+
+// New run ids: positive, from the clock and the process id.
+int64_t NewRunId() {
+  Rng rng(static_cast<uint64_t>(WallMicros()) ^
+          (static_cast<uint64_t>(::getpid()) << 40));
+  return static_cast<int64_t>(rng.NextU64() >> 2) + 1;
+}
+
+}  // namespace
+
+Settings MakeRunSettings() {
+  std::vector<SettingKey> keys = {
+      {"run.env", "pendulum",
+       "environment: pendulum, cart_pole, cart_double_pole, half_cheetah"},
+      {"run.steps", "10000", "learning steps of the run"},
+      {"run.test_interval", "10", "learning episodes between test episodes"},
+      {"run.max_episodes", "0", "stop after this many episodes (0 = none)"},
+      {"run.seed", "1", "run seed: environment, member weights and noise"},
+      {"run.replay_seed", "",
+       "minibatch seed shared by all members "
+       "(empty = derived from run.seed)"},
+      {"run.members", "16", "ensemble size N, 1..64"},
+      {"run.run_id", "", "run id on every message (empty = new one)"},
+      {"run.out", "", "run folder (empty = runs/<run_id>)"},
+      {"run.grl_compat", "false",
+       "reproduce the original code's cart-pole and double-pole quirks"},
+      {"run.half_cheetah_model", "", "MJCF file (empty = the shipped model)"},
+      {"run.start_timeout_s", "60",
+       "seconds to wait for all members before starting with those present"},
+      {"run.peer_timeout_s", "5",
+       "seconds of silence after which the sim or the arbiter is lost"},
+      {"run.progress", "true", "print a progress line"},
+      {"lcm.url", kDefaultLcmUrl, "LCM URL (each run its own port)"},
+      {"lcm.recv_buf_size", std::to_string(kDefaultReceiveBufferBytes),
+       "kernel receive buffer asked for udpm sockets, bytes"},
+      {"arbiter.strategy", "DC-ED-DC", "strategy name (docs/strategies.md)"},
+      {"arbiter.deadline_ms", "30000",
+       "longest wait for the proposals of one step, ms"},
+      {"arbiter.heartbeat_timeout_ms", "1000",
+       "a member whose heartbeat is older is not waited for, ms"},
+      {"arbiter.silent_steps", "3",
+       "a member missing this many steps in a row is not waited for"},
+      {"learner.heartbeat_hz", "10", "learner status messages per second"},
+      {"learner.save_replay", "false", "checkpoints include the replay memory"},
+      {"learner.checkpoint_dir", "",
+       "checkpoint folder (empty = <run.out>/checkpoints)"},
+  };
+  for (const std::string& key : StrategyKeys()) {
+    keys.push_back({"arbiter." + key, "",
+                    "override of the strategy's " + key + " stage key"});
+  }
+  const DdpgConfig defaults;
+  for (const std::string& key : DdpgConfigKeys()) {
+    keys.push_back({"ddpg." + key, GetDdpgConfigValue(defaults, key),
+                    "DDPG " + key + " of every member (docs/learner.md)"});
+  }
+  for (int m = 0; m < kMaxMembers; ++m) {
+    for (const std::string& key : DdpgConfigKeys()) {
+      keys.push_back({MemberKey(m, key), "", ""});
+    }
+    keys.push_back({MemberKey(m, "checkpoint"), "", ""});
+    keys.push_back({MemberKey(m, "learning"), "", ""});
+  }
+  return Settings(std::move(keys));
+}
+
+RunConfig ResolveRunConfig(Settings* settings) {
+  Settings& s = *settings;
+  RunConfig c;
+  c.env = s.GetChoice("run.env", EnvironmentNames());
+  c.steps = s.GetInt("run.steps", 1, int64_t{1} << 40);
+  c.test_interval = static_cast<int>(s.GetInt("run.test_interval", 0, 100000));
+  c.max_episodes = s.GetInt("run.max_episodes", 0, int64_t{1} << 40);
+  c.seed = s.GetUint("run.seed");
+  if (!s.Has("run.replay_seed")) {
+    s.Set("run.replay_seed",
+          std::to_string(Rng::Derived(c.seed, 0xA11CE).NextU64() >> 1));
+  }
+  c.replay_seed = s.GetUint("run.replay_seed");
+  const int n = static_cast<int>(s.GetInt("run.members", 1, kMaxMembers));
+  if (!s.Has("run.run_id")) s.Set("run.run_id", std::to_string(NewRunId()));
+  c.run_id = s.GetInt("run.run_id", 1, INT64_MAX);
+  if (!s.Has("run.out")) s.Set("run.out", "runs/" + std::to_string(c.run_id));
+  c.out = s.GetString("run.out");
+  c.env_options.grl_compat = s.GetBool("run.grl_compat");
+  c.env_options.half_cheetah_model = s.GetString("run.half_cheetah_model");
+  c.start_timeout_s = s.GetDouble("run.start_timeout_s", 0, 86400);
+  c.peer_timeout_s = s.GetDouble("run.peer_timeout_s", 0.5, 3600);
+  c.progress = s.GetBool("run.progress");
+
+  c.lcm_url = s.GetString("lcm.url");
+  try {
+    ValidateLcmUrl(c.lcm_url);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("lcm.url: ") + e.what());
+  }
+  c.recv_buf_size = static_cast<int>(s.GetInt("lcm.recv_buf_size", 0, 1 << 30));
+
+  // Strategy: the preset, then any stage key given explicitly.
+  try {
+    c.strategy = StrategyPreset(s.GetString("arbiter.strategy"));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("arbiter.strategy: ") + e.what());
+  }
+  for (const std::string& key : StrategyKeys()) {
+    if (!s.Has("arbiter." + key)) continue;
+    try {
+      SetStrategyKey(key, s.GetString("arbiter." + key), &c.strategy);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError("arbiter." + std::string(e.what()));
+    }
+  }
+  try {
+    ValidateStrategyConfig(c.strategy);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("arbiter: ") + e.what());
+  }
+  c.deadline_ms = s.GetDouble("arbiter.deadline_ms", 1, 3.6e6);
+  c.heartbeat_timeout_ms =
+      s.GetDouble("arbiter.heartbeat_timeout_ms", 50, 3.6e6);
+  c.silent_steps =
+      static_cast<int>(s.GetInt("arbiter.silent_steps", 1, 1000000));
+
+  c.heartbeat_hz = s.GetDouble("learner.heartbeat_hz", 1, 1000);
+  c.save_replay = s.GetBool("learner.save_replay");
+  c.checkpoint_dir = s.GetString("learner.checkpoint_dir");
+  if (c.checkpoint_dir.empty()) c.checkpoint_dir = c.out + "/checkpoints";
+
+  // Members: [ddpg] for all, [member.N] per member.
+  DdpgConfig base;
+  for (const std::string& key : DdpgConfigKeys()) {
+    try {
+      SetDdpgConfigValue(&base, key, s.GetString("ddpg." + key));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError("ddpg." + std::string(e.what()));
+    }
+  }
+  for (int m = 0; m < kMaxMembers; ++m) {
+    MemberConfig member;
+    member.ddpg = base;
+    for (const std::string& key : DdpgConfigKeys()) {
+      const std::string name = MemberKey(m, key);
+      if (!s.Has(name)) continue;
+      if (m >= n) {
+        throw ConfigError(name +
+                          " is set, but run.members = " + std::to_string(n) +
+                          " (members are 0.." + std::to_string(n - 1) + ")");
+      }
+      try {
+        SetDdpgConfigValue(&member.ddpg, key, s.GetString(name));
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError("member." + std::to_string(m) + "." + e.what());
+      }
+    }
+    if (s.Has(MemberKey(m, "checkpoint")) || s.Has(MemberKey(m, "learning"))) {
+      if (m >= n) {
+        throw ConfigError(MemberKey(m, "checkpoint/learning") +
+                          " is set, but run.members = " + std::to_string(n));
+      }
+    }
+    member.checkpoint = s.GetString(MemberKey(m, "checkpoint"));
+    member.learning =
+        !s.Has(MemberKey(m, "learning")) || s.GetBool(MemberKey(m, "learning"));
+    if (m >= n) continue;
+    const std::vector<std::string> problems = Validate(member.ddpg);
+    if (!problems.empty()) {
+      throw ConfigError("member " + std::to_string(m) + ": " + problems[0]);
+    }
+    c.members.push_back(member);
+  }
+  return c;
+}
+
+RunConfig ParseEffectiveConfig(const std::string& ini_text) {
+  Settings settings = MakeRunSettings();
+  settings.ParseIniText(ini_text, "announced config");
+  return ResolveRunConfig(&settings);
+}
+
+uint64_t MemberSeed(const RunConfig& config, int member) {
+  return Rng::Derived(config.seed, static_cast<uint64_t>(member) + 1).NextU64();
+}
+
+std::string MemberCheckpointPath(const RunConfig& config, int member) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "/member_%02d.ckpt", member);
+  return config.checkpoint_dir + name;
+}
+
+}  // namespace hbf

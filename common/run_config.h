@@ -1,0 +1,75 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "arbiter/strategy_config.h"
+#include "common/settings.h"
+#include "learner/ddpg_config.h"
+#include "sim/env_factory.h"
+
+namespace hbf {
+
+/// One ensemble member: its DDPG hyperparameters and how it starts.
+struct MemberConfig {
+  DdpgConfig ddpg;
+  std::string checkpoint;  // start from this checkpoint ("" = from scratch)
+  bool learning = true;    // false: a pre-learned member that only acts
+};
+
+/// Everything a run is: the one configuration that hbf-sim announces and
+/// every process reads (docs/config.md lists every key).
+struct RunConfig {
+  // [run]
+  std::string env = "pendulum";
+  EnvOptions env_options;
+  int64_t steps = 10000;     // learning steps (the run ends at the first
+                             // learning-episode start at or past this)
+  int test_interval = 10;    // learning episodes between test episodes
+  int64_t max_episodes = 0;  // 0 = no limit
+  uint64_t seed = 1;
+  uint64_t replay_seed = 0;  // run-wide minibatch seed
+  int64_t run_id = 0;
+  std::string out;  // run folder
+  double start_timeout_s = 60;
+  double peer_timeout_s = 5;  // silence after which the sim/arbiter is lost
+  bool progress = true;
+  // [lcm]
+  std::string lcm_url;
+  int recv_buf_size = 0;
+  // [arbiter]
+  StrategyConfig strategy;
+  double deadline_ms = 30000;  // longest wait for the proposals of a step
+  double heartbeat_timeout_ms = 1000;  // heartbeat silence = not waited for
+  int silent_steps = 3;                // missed steps in a row = not waited for
+  // [learner]
+  double heartbeat_hz = 10;
+  bool save_replay = false;    // include the replay memory in checkpoints
+  std::string checkpoint_dir;  // "" = <out>/checkpoints
+  // [ddpg] defaults, [member.N] overrides
+  std::vector<MemberConfig> members;
+
+  int num_members() const { return static_cast<int>(members.size()); }
+};
+
+/// Every configuration key with its default (docs/config.md).
+Settings MakeRunSettings();
+
+/// Validates `settings` and builds the run configuration. Throws ConfigError
+/// naming the key and the accepted values. Keys left empty that have a
+/// derived value (run.run_id, run.replay_seed, run.out) are filled in, and
+/// written back to `settings` so that its ToIni() is the effective config.
+RunConfig ResolveRunConfig(Settings* settings);
+
+/// Parses an effective config published by hbf-sim.
+RunConfig ParseEffectiveConfig(const std::string& ini_text);
+
+/// The seed of member `member`'s weights and noise, derived from the run
+/// seed.
+uint64_t MemberSeed(const RunConfig& config, int member);
+
+/// The checkpoint file of `member` in the run's checkpoint folder.
+std::string MemberCheckpointPath(const RunConfig& config, int member);
+
+}  // namespace hbf

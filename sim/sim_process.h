@@ -1,0 +1,32 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/run_config.h"
+
+namespace hbf {
+
+/// hbf-sim: owns the environment and the experiment loop of one run, in
+/// lockstep with the ensemble over LCM (docs/protocol.md):
+///   announce the run; wait for the members and the arbiter; then per step
+///   publish the step (transition + observation), wait for the arbiter's
+///   final action, apply it; publish every episode's result; end the run.
+/// It writes the run folder as it goes (docs/running.md).
+class SimProcess {
+ public:
+  /// `effective_ini` is the configuration text announced to the others.
+  SimProcess(RunConfig config, std::string effective_ini);
+  ~SimProcess();
+
+  /// Runs the whole experiment. Returns the process exit code (ExitCode).
+  /// Throws std::invalid_argument for a bad run folder or environment, and
+  /// std::runtime_error when LCM cannot start.
+  int Run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hbf
