@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -111,8 +112,12 @@ void CsvWriter::WriteRow(const std::vector<std::string>& cells) {
 }
 
 std::string FormatExact(double x) {
+  // The shortest of %.15g .. %.17g that reads back to the same double.
   char text[40];
-  std::snprintf(text, sizeof(text), "%.17g", x);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof(text), "%.*g", digits, x);
+    if (std::strtod(text, nullptr) == x) break;
+  }
   return text;
 }
 

@@ -125,11 +125,43 @@ void Settings::ParseIniText(const std::string& text,
 }
 
 void Settings::ParseIniFile(const std::string& path) {
+  ParseIniFileNested(path, 0);
+}
+
+void Settings::ParseIniFileNested(const std::string& path, int depth) {
+  if (depth > 8) {
+    throw ConfigError(path + ": includes nested too deeply (a cycle?)");
+  }
   std::ifstream file(path);
   if (!file) throw ConfigError("cannot read config file '" + path + "'");
-  std::ostringstream text;
-  text << file.rdbuf();
-  ParseIniText(text.str(), path);
+  // "include = other.ini" lines before the first section name files read
+  // first (relative to this file's folder), so this file overrides them.
+  const size_t slash = path.rfind('/');
+  const std::string dir =
+      slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  std::ostringstream rest;
+  std::string line;
+  bool in_section = false;
+  int number = 0;
+  while (std::getline(file, line)) {
+    ++number;
+    const std::string trimmed = Trim(line);
+    if (!trimmed.empty() && trimmed[0] == '[') in_section = true;
+    const size_t eq = trimmed.find('=');
+    if (!in_section && eq != std::string::npos &&
+        Trim(trimmed.substr(0, eq)) == "include") {
+      const std::string target = Trim(trimmed.substr(eq + 1));
+      if (target.empty()) {
+        throw ConfigError(path + ":" + std::to_string(number) +
+                          ": include needs a file name");
+      }
+      ParseIniFileNested(target[0] == '/' ? target : dir + target, depth + 1);
+      rest << "\n";  // keep line numbers
+      continue;
+    }
+    rest << line << "\n";
+  }
+  ParseIniText(rest.str(), path);
 }
 
 bool Settings::Has(const std::string& key) const {

@@ -43,7 +43,9 @@ class Settings {
   /// current values. `origin` names the source in error messages.
   void ParseIniText(const std::string& text, const std::string& origin);
 
-  /// Parses an INI file on top of the current values.
+  /// Parses an INI file on top of the current values. Lines
+  /// `include = FILE` before the first section read FILE first (relative to
+  /// the including file), so the including file overrides what it includes.
   void ParseIniFile(const std::string& path);
 
   /// Sets one key (it must be declared).
@@ -71,6 +73,7 @@ class Settings {
  private:
   void Store(const std::string& key, const std::string& value,
              const std::string& origin);
+  void ParseIniFileNested(const std::string& path, int depth);
 
   std::vector<SettingKey> keys_;
   std::map<std::string, std::string> values_;

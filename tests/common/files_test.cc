@@ -41,8 +41,10 @@ TEST(FilesTest, CsvRowsAreOnDiskAfterEachRow) {
   CsvWriter csv(path, {"a", "b"});
   csv.WriteRow({"1", FormatExact(0.1)});
   // Read while the writer is still open: the row must already be there.
-  EXPECT_EQ(ReadFile(path), "a,b\n1,0.10000000000000001\n");
-  EXPECT_EQ(std::strtod(FormatExact(M_PI).c_str(), nullptr), M_PI);
+  EXPECT_EQ(ReadFile(path), "a,b\n1,0.1\n");
+  for (double x : {M_PI, 0.99, 1e-300, -4935.0 / 3.0, 5e-324}) {
+    EXPECT_EQ(std::strtod(FormatExact(x).c_str(), nullptr), x);
+  }
 }
 
 }  // namespace

@@ -111,3 +111,25 @@ TEST(SettingsTest, ToIniRoundTrips) {
 
 }  // namespace
 }  // namespace hbf
+
+namespace hbf {
+namespace {
+
+TEST(SettingsTest, IncludedFilesAreOverriddenByTheIncludingFile) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/settings_base.ini")
+      << "[run]\nsteps = 100\nenv = cart_pole\n";
+  std::ofstream(dir + "/settings_top.ini")
+      << "include = settings_base.ini\n[run]\nsteps = 200\n";
+  Settings s = MakeSettings();
+  s.ParseIniFile(dir + "/settings_top.ini");
+  EXPECT_EQ(s.GetInt("run.steps", 0, 1000), 200);
+  EXPECT_EQ(s.GetString("run.env"), "cart_pole");
+  std::ofstream(dir + "/settings_cycle.ini") << "include = settings_cycle.ini\n";
+  EXPECT_THROW(s.ParseIniFile(dir + "/settings_cycle.ini"), ConfigError);
+  std::ofstream(dir + "/settings_missing.ini") << "include = nowhere.ini\n";
+  EXPECT_THROW(s.ParseIniFile(dir + "/settings_missing.ini"), ConfigError);
+}
+
+}  // namespace
+}  // namespace hbf

@@ -1,0 +1,211 @@
+#!/usr/bin/env bash
+# Starts a whole hbf run on this machine: hbf-arbiter, the N hbf-learner
+# processes, optionally lcm-logger, and hbf-sim; each process's output goes
+# to <run folder>/logs/.
+#
+#   launch_scripts/run_local.sh CONFIG.ini [CONFIG.ini ...] [options]
+#                               [--section.key value ...]
+# options:
+#   --log            record every channel with lcm-logger into <run>/run.lcmlog
+#   --port P         LCM port of the run (default: a free one in 7700-7999)
+#   --ttl 0|1        0 = this host only (default); 1 = learners on the LAN
+#   --members A-B    start only these members here (others may join from
+#                    another machine with run_members.sh)
+#   --strict         a failing learner stops the whole run (default: the run
+#                    goes on without it and the exit code says so)
+#   --build-dir DIR  where hbf was built (default: ./build)
+# Any --section.key value (e.g. --run.steps 5000) overrides the config.
+#
+# Exit codes: 0 the run completed and every process exited cleanly;
+# 1 the run failed (the sim or the arbiter failed or was lost);
+# 2 bad configuration or arguments; 3 stopped (Ctrl-C / SIGTERM);
+# 4 the run completed, but some learner process failed.
+set -uo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir="${HBF_BUILD_DIR:-$root/build}"
+log=0
+port=""
+ttl=0
+members=""
+strict=0
+sim_args=()
+
+usage() { sed -n '2,25p' "$0"; }
+die() { echo "run_local.sh: $*" >&2; exit 2; }
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --log) log=1 ;;
+    --port) [ $# -ge 2 ] || die "--port needs a value"; port=$2; shift ;;
+    --ttl) [ $# -ge 2 ] || die "--ttl needs a value"; ttl=$2; shift ;;
+    --members) [ $# -ge 2 ] || die "--members needs a value"; members=$2; shift ;;
+    --strict) strict=1 ;;
+    --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
+    -h|--help) usage; exit 0 ;;
+    --*.*=*) sim_args+=("${1%%=*}" "${1#*=}") ;;
+    --*.*) [ $# -ge 2 ] || die "$1 needs a value"; sim_args+=("$1" "$2"); shift ;;
+    --*) die "unknown option '$1' (try --help)" ;;
+    *) [ -f "$1" ] || die "config file '$1' not found"; sim_args+=(--config "$1") ;;
+  esac
+  shift
+done
+case "$ttl" in 0|1) ;; *) die "--ttl must be 0 or 1, not '$ttl'" ;; esac
+
+for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner; do
+  [ -x "$build_dir/$b" ] || { echo "run_local.sh: $build_dir/$b is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
+done
+sim_bin="$build_dir/sim/hbf-sim"
+
+# A port of our own, held for the run's lifetime (concurrent runs on one host
+# must not hear each other: LCM 1.3.1 isolates runs by port, not by group).
+lock_dir="${TMPDIR:-/tmp}/hbf-ports"
+mkdir -p "$lock_dir"
+take_port() {
+  exec 9>"$lock_dir/$1.lock" || return 1
+  flock -n 9
+}
+if [ -n "$port" ]; then
+  [[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -ge 1024 ] && [ "$port" -le 65535 ] || die "--port must be 1024..65535"
+  take_port "$port" || die "port $port is in use by another hbf run on this host"
+else
+  for _ in $(seq 1 300); do
+    candidate=$((7700 + RANDOM % 300))
+    if take_port "$candidate"; then port=$candidate; break; fi
+  done
+  [ -n "$port" ] || { echo "run_local.sh: no free port in 7700-7999" >&2; exit 1; }
+fi
+url="udpm://239.255.76.67:$port?ttl=$ttl"
+
+# Validate the whole configuration before anything starts.
+run_id=$(( $(od -An -N8 -tu8 /dev/urandom | tr -d ' ') % 4000000000000000000 + 1 ))
+has_key() { local k; for k in "${sim_args[@]}"; do [ "$k" = "$1" ] && return 0; done; return 1; }
+has_key --run.run_id || sim_args+=(--run.run_id "$run_id")
+has_key --lcm.url || sim_args+=(--lcm.url "$url")
+effective=$("$sim_bin" --check "${sim_args[@]}") || exit 2
+value() {  # value SECTION KEY: from the effective configuration
+  awk -v s="[$1]" -v k="$2" '
+    /^\[/ { in_s = ($0 == s); next }
+    in_s && $1 == k { sub(/^[^=]*= */, ""); print; exit }' <<<"$effective"
+}
+run_id=$(value run run_id)
+url=$(value lcm url)
+n=$(value run members)
+env_name=$(value run env)
+if ! has_key --run.out; then
+  out="runs/$env_name-$(date +%Y%m%d-%H%M%S)-$run_id"
+  sim_args+=(--run.out "$out")
+else
+  out=$(value run out)
+fi
+if [ -e "$out/status" ]; then
+  echo "run_local.sh: $out already holds a run; choose another --run.out" >&2
+  exit 2
+fi
+mkdir -p "$out/logs" || exit 1
+
+first=0; last=$((n - 1))
+if [ -n "$members" ]; then
+  [[ "$members" =~ ^([0-9]+)-([0-9]+)$ ]] || [[ "$members" =~ ^([0-9]+)$ ]] || die "--members must be A-B or A"
+  first=${BASH_REMATCH[1]}; last=${BASH_REMATCH[2]:-$first}
+  [ "$first" -le "$last" ] && [ "$last" -lt "$n" ] || die "--members $members: the run has members 0-$((n - 1))"
+fi
+
+# LCM needs a multicast route (a machine without networking, a container).
+if ! ip route get 239.255.76.67 >/dev/null 2>&1; then
+  echo "run_local.sh: no route for multicast; for a host-only run add one on loopback:" >&2
+  echo "  ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo" >&2
+  exit 1
+fi
+
+pids=(); names=()
+start() {  # start NAME LOG COMMAND...
+  local name=$1 logfile=$2; shift 2
+  "$@" >"$logfile" 2>&1 &
+  pids+=($!); names+=("$name")
+}
+stop_all() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for _ in $(seq 1 100); do
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ "$alive" -eq 0 ] && return
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+}
+stopped=0
+trap 'stopped=1' INT TERM
+
+echo "run_local.sh: run $run_id, $n members of $env_name, on $url"
+echo "run_local.sh: run folder $out (process output in $out/logs/)"
+if [ "$log" -eq 1 ]; then
+  command -v lcm-logger >/dev/null || { echo "run_local.sh: lcm-logger missing (apt-get install liblcm-bin)" >&2; exit 1; }
+  start logger "$out/logs/lcm-logger.log" lcm-logger -q -f -l "$url&recv_buf_size=8388608" "$out/run.lcmlog"
+fi
+start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" --run-id "$run_id" --out "$out"
+for m in $(seq "$first" "$last"); do
+  start "learner $m" "$(printf '%s/logs/learner_%02d.log' "$out" "$m")" \
+    "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" --run-id "$run_id" --out "$out"
+done
+"$sim_bin" "${sim_args[@]}" 2> >(tee "$out/logs/sim.log" >&2) &
+sim_pid=$!
+
+# Watch the group until the sim ends.
+sim_code=""
+failed_members=()
+role_of() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { echo "${names[$i]}"; return; }; done; }
+forget() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { unset 'pids[i]' 'names[i]'; pids=("${pids[@]}"); names=("${names[@]}"); return; }; done; }
+while [ -z "$sim_code" ]; do
+  if [ "$stopped" -eq 1 ]; then
+    kill -INT "$sim_pid" 2>/dev/null
+    wait "$sim_pid"; sim_code=$?
+    break
+  fi
+  done_pid=""
+  wait -n -p done_pid "$sim_pid" "${pids[@]}"
+  code=$?
+  [ -z "$done_pid" ] && continue  # interrupted by a signal
+  if [ "$done_pid" = "$sim_pid" ]; then sim_code=$code; break; fi
+  role=$(role_of "$done_pid"); forget "$done_pid"
+  if [ "$code" -ne 0 ]; then
+    case "$role" in
+      learner*)
+        echo "run_local.sh: $role exited with code $code (see its log); the run goes on without it" >&2
+        failed_members+=("${role#learner }")
+        if [ "$strict" -eq 1 ]; then kill -TERM "$sim_pid" 2>/dev/null; fi ;;
+      *)
+        echo "run_local.sh: $role exited with code $code; stopping the run" >&2
+        kill -TERM "$sim_pid" 2>/dev/null ;;
+    esac
+  fi
+done
+
+# The others end on the sim's run-end message; give them time to write.
+others_code=0
+for _ in $(seq 1 300); do
+  alive=0; for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+  [ "$alive" -eq 0 ] && break
+  sleep 0.1
+done
+stop_all
+for i in "${!pids[@]}"; do
+  wait "${pids[$i]}"; c=$?
+  # After a stop, exit code 3 (stopped by a signal) is the expected one.
+  if [ "$c" -ne 0 ] && ! { [ "$c" -eq 3 ] && [ "$sim_code" -eq 3 ]; }; then
+    echo "run_local.sh: ${names[$i]} exited with code $c after the run (see its log)" >&2
+    others_code=1
+  fi
+done
+
+if [ "$sim_code" -eq 0 ] && [ "${#failed_members[@]}" -gt 0 ]; then
+  echo "run_local.sh: the run completed without member(s) ${failed_members[*]}" >&2
+  exit 4
+fi
+case "$sim_code" in
+  0) [ "$others_code" -eq 0 ] && exit 0 || exit 4 ;;
+  2) exit 2 ;;
+  3|130) echo "run_local.sh: run stopped; files so far are in $out" >&2; exit 3 ;;
+  *) echo "run_local.sh: the run failed (hbf-sim exit code $sim_code); see $out/logs/" >&2; exit 1 ;;
+esac
