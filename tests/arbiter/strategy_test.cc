@@ -15,7 +15,11 @@
 
 #include "common/random.h"
 
-// Counts heap allocations, to check that Decide does not allocate.
+// Counts heap allocations, to check that Decide does not allocate. (The
+// pairing malloc/free inside these replacements is correct; GCC cannot see
+// that.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t size) {
   ++g_allocations;
@@ -24,6 +28,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace hbf {
 namespace {
@@ -462,7 +467,8 @@ TEST(StrategyTest, RejectsBadShapesAndBounds) {
 TEST(StrategyTest, DecideDoesNotAllocate) {
   // The counter sees allocations at all.
   const long probe = g_allocations.load();
-  delete new int(1);
+  void* volatile probe_block = ::operator new(16);
+  ::operator delete(probe_block);
   ASSERT_GT(g_allocations.load(), probe);
   Rng rng(3);
   for (const std::string& name : StrategyPresetNames()) {
