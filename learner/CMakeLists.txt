@@ -21,6 +21,8 @@ add_library(hbf_learner STATIC
 target_link_libraries(hbf_learner PUBLIC hbf_common Eigen3::Eigen)
 # GCC 12 warns falsely inside its own AVX-512 intrinsics as Eigen uses them.
 target_compile_options(hbf_learner PRIVATE -Wno-maybe-uninitialized)
+# Lets the fused Adam loop use vector sqrt (errno is never read).
+set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_compile_definitions(hbf_learner PUBLIC
   EIGEN_STACK_ALLOCATION_LIMIT=${HBF_EIGEN_STACK_LIMIT})
 

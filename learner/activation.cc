@@ -12,9 +12,9 @@ const std::vector<std::string>& ActivationNames() {
 }
 
 Activation ParseActivation(const std::string& name) {
-  static const Activation kValues[] = {
-      Activation::kRelu,    Activation::kSoftmax, Activation::kTanh,
-      Activation::kSigmoid, Activation::kElu,     Activation::kLinear};
+  static const Activation kValues[] = {Activation::kRelu, Activation::kSoftmax,
+                                       Activation::kTanh, Activation::kSigmoid,
+                                       Activation::kElu,  Activation::kLinear};
   const auto& names = ActivationNames();
   for (size_t i = 0; i < names.size(); ++i) {
     if (names[i] == name) return kValues[i];

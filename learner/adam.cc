@@ -21,16 +21,20 @@ void Adam::Step(Eigen::VectorXf* params, const Eigen::VectorXf& grads) {
   const float b1 = static_cast<float>(kBeta1);
   const float b2 = static_cast<float>(kBeta2);
   const float eps = static_cast<float>(kEpsilon);
-  // One fused pass over the four vectors (memory bound).
+  // One fused pass over the four vectors (memory bound). adam.cc is built
+  // with -fno-math-errno so that this sqrt vectorises.
   float* p = params->data();
   float* m = m_.data();
   float* v = v_.data();
   const float* g = grads.data();
   const Eigen::Index n = m_.size();
+#pragma GCC ivdep
   for (Eigen::Index i = 0; i < n; ++i) {
-    m[i] = b1 * m[i] + (1.0f - b1) * g[i];
-    v[i] = b2 * v[i] + (1.0f - b2) * g[i] * g[i];
-    p[i] -= lr_t * m[i] / (std::sqrt(v[i]) + eps);
+    const float mi = b1 * m[i] + (1.0f - b1) * g[i];
+    const float vi = b2 * v[i] + (1.0f - b2) * g[i] * g[i];
+    m[i] = mi;
+    v[i] = vi;
+    p[i] -= lr_t * mi / (std::sqrt(vi) + eps);
   }
 }
 

@@ -59,8 +59,8 @@ std::string DescribeMismatch(const std::string& file, const std::string& mine) {
       if (k2 == key) theirs = v2;
     }
     if (theirs != value) {
-      diff += "\n  " + key + ": checkpoint " + theirs + ", this learner " +
-              value;
+      diff +=
+          "\n  " + key + ": checkpoint " + theirs + ", this learner " + value;
     }
   }
   if (diff.empty()) diff = "\n  (fingerprints differ in layout)";
@@ -255,8 +255,7 @@ void LoadCheckpoint(const std::string& path, DdpgAgent* agent) {
   const uint32_t version = in.U32();
   if (version != kCheckpointVersion) {
     in.Fail("format version " + std::to_string(version) +
-            ", this build reads version " +
-            std::to_string(kCheckpointVersion));
+            ", this build reads version " + std::to_string(kCheckpointVersion));
   }
   if (Crc32(bytes.data(), body_end) != stored_crc) {
     in.Fail("checksum mismatch (the file is corrupted or truncated)");

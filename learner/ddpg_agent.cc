@@ -45,8 +45,7 @@ DdpgAgent::DdpgAgent(const DdpgConfig& config, int obs_dim,
     : ddpg_(Checked(config, obs_dim, action_min, action_max), obs_dim,
             static_cast<int>(action_min.size()),
             Rng::Derived(member_seed, kInitStream).NextU64()),
-      memory_(config.memory_size, obs_dim,
-              static_cast<int>(action_min.size())),
+      memory_(config.memory_size, obs_dim, static_cast<int>(action_min.size())),
       noise_(config.noise, static_cast<int>(action_min.size()),
              config.noise_sigma, config.noise_theta,
              Rng::Derived(member_seed, kNoiseStream).NextU64()),
@@ -77,7 +76,8 @@ Eigen::VectorXd DdpgAgent::Act(const Eigen::Ref<const Eigen::VectorXd>& obs,
   if (!finite) ++stats_.nonfinite_actions;
   if (explore) noise_.Apply(action);
   for (int i = 0; i < action_dim(); ++i) {
-    if (!std::isfinite(action[i])) action[i] = 0.5 * (action_min_[i] + action_max_[i]);
+    if (!std::isfinite(action[i]))
+      action[i] = 0.5 * (action_min_[i] + action_max_[i]);
     action[i] = std::min(std::max(action[i], action_min_[i]), action_max_[i]);
   }
   return action;
@@ -220,8 +220,7 @@ void DdpgAgent::ReadState(CheckpointReader* in) {
     }
     const size_t n = static_cast<size_t>(size);
     in->Floats(m.mutable_obs().data(), n * m.obs_dim(), "replay observations");
-    in->Floats(m.mutable_action().data(), n * m.action_dim(),
-               "replay actions");
+    in->Floats(m.mutable_action().data(), n * m.action_dim(), "replay actions");
     in->Floats(m.mutable_reward().data(), n, "replay rewards");
     in->Floats(m.mutable_next_obs().data(), n * m.obs_dim(),
                "replay next observations");

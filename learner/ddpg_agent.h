@@ -18,10 +18,10 @@ class CheckpointReader;
 
 /// What a learner reports about its training.
 struct LearnerStats {
-  int64_t transitions = 0;  // transitions stored (whole life)
-  int64_t updates = 0;      // minibatch updates (whole life)
-  int64_t nonfinite = 0;    // updates refused for a non-finite loss or Q
-  bool diverged = false;    // training stopped after a non-finite value
+  int64_t transitions = 0;        // transitions stored (whole life)
+  int64_t updates = 0;            // minibatch updates (whole life)
+  int64_t nonfinite = 0;          // updates refused for a non-finite loss or Q
+  bool diverged = false;          // training stopped after a non-finite value
   int64_t nonfinite_actions = 0;  // actor outputs replaced by the centre
 
   // Since the last ResetWindow() (e.g. per episode):

@@ -49,11 +49,22 @@ bool ParseBool(const std::string& key, const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& DdpgConfigKeys() {
-  static const std::vector<std::string> kKeys = {
-      "actor_lr",      "critic_lr",   "gamma",         "reward_scale",
-      "tau",           "target_interval", "replay_steps", "batch_size",
-      "layer1",        "layer2",      "activation",    "memory_size",
-      "observation_steps", "noise",   "noise_sigma",   "noise_theta"};
+  static const std::vector<std::string> kKeys = {"actor_lr",
+                                                 "critic_lr",
+                                                 "gamma",
+                                                 "reward_scale",
+                                                 "tau",
+                                                 "target_interval",
+                                                 "replay_steps",
+                                                 "batch_size",
+                                                 "layer1",
+                                                 "layer2",
+                                                 "activation",
+                                                 "memory_size",
+                                                 "observation_steps",
+                                                 "noise",
+                                                 "noise_sigma",
+                                                 "noise_theta"};
   return kKeys;
 }
 
@@ -145,8 +156,8 @@ std::vector<std::string> Validate(const DdpgConfig& c) {
   std::vector<std::string> errors;
   auto real = [&](const char* key, double value, double lo, bool lo_open,
                   double hi, const char* range) {
-    const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
-                    value <= hi;
+    const bool ok = std::isfinite(value) &&
+                    (lo_open ? value > lo : value >= lo) && value <= hi;
     if (!ok) {
       errors.push_back(std::string(key) + " = " + Exact(value) +
                        " is out of range (accepted: " + range + ")");
@@ -162,8 +173,7 @@ std::vector<std::string> Validate(const DdpgConfig& c) {
   real("actor_lr", c.actor_lr, 0, true, 1, "0 < actor_lr <= 1");
   real("critic_lr", c.critic_lr, 0, true, 1, "0 < critic_lr <= 1");
   real("gamma", c.gamma, 0, false, 1, "0 <= gamma <= 1");
-  real("reward_scale", c.reward_scale, 0, true, 1e6,
-       "0 < reward_scale <= 1e6");
+  real("reward_scale", c.reward_scale, 0, true, 1e6, "0 < reward_scale <= 1e6");
   real("tau", c.tau, 0, true, 1, "0 < tau <= 1");
   integer("target_interval", c.target_interval, 1, 100000000);
   integer("replay_steps", c.replay_steps, 1, 1000000);
@@ -172,10 +182,10 @@ std::vector<std::string> Validate(const DdpgConfig& c) {
   integer("layer2", c.layer2, 1, 100000);
   integer("memory_size", c.memory_size, 1, 100000000);
   if (c.observation_steps < 1 || c.observation_steps > c.memory_size) {
-    errors.push_back("observation_steps = " +
-                     std::to_string(c.observation_steps) +
-                     " is out of range (accepted: integers 1..memory_size = " +
-                     std::to_string(c.memory_size) + ")");
+    errors.push_back(
+        "observation_steps = " + std::to_string(c.observation_steps) +
+        " is out of range (accepted: integers 1..memory_size = " +
+        std::to_string(c.memory_size) + ")");
   }
   real("noise_sigma", c.noise_sigma, 0, false, 1e6, "0 <= noise_sigma <= 1e6");
   real("noise_theta", c.noise_theta, 0, false, 1, "0 <= noise_theta <= 1");

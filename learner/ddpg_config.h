@@ -19,22 +19,22 @@ enum class NoiseKind {
 /// exploration noise). The field names are the configuration keys; see
 /// docs/learner.md for their meaning.
 struct DdpgConfig {
-  double actor_lr = 1e-4;       // Adam learning rate of the actor
-  double critic_lr = 1e-3;      // Adam learning rate of the critic
-  double gamma = 0.99;          // discount per control step
-  double reward_scale = 1.0;    // multiplies r inside the TD target only
-  double tau = 0.01;            // soft target rate: t <- tau o + (1-tau) t
-  int target_interval = 50;     // minibatch updates between target updates
-  int replay_steps = 64;        // replayed samples per environment step
-  int batch_size = 16;          // minibatch size
-  int layer1 = 400;             // units of the first hidden layer
-  int layer2 = 300;             // units of the second hidden layer
+  double actor_lr = 1e-4;     // Adam learning rate of the actor
+  double critic_lr = 1e-3;    // Adam learning rate of the critic
+  double gamma = 0.99;        // discount per control step
+  double reward_scale = 1.0;  // multiplies r inside the TD target only
+  double tau = 0.01;          // soft target rate: t <- tau o + (1-tau) t
+  int target_interval = 50;   // minibatch updates between target updates
+  int replay_steps = 64;      // replayed samples per environment step
+  int batch_size = 16;        // minibatch size
+  int layer1 = 400;           // units of the first hidden layer
+  int layer2 = 300;           // units of the second hidden layer
   Activation activation = Activation::kRelu;  // hidden activation
-  int memory_size = 100000;     // replay capacity, transitions
+  int memory_size = 100000;                   // replay capacity, transitions
   int observation_steps = 1000;  // transitions stored before any update
   NoiseKind noise = NoiseKind::kGaussian;
-  double noise_sigma = 1.0;     // noise standard deviation, action units
-  double noise_theta = 0.15;    // OU mean reversion per step (ou only)
+  double noise_sigma = 1.0;   // noise standard deviation, action units
+  double noise_theta = 0.15;  // OU mean reversion per step (ou only)
   // Reproduce the original code's target initialisation: the target is
   // tau * online + (1 - tau) * an independent Glorot draw, not a copy.
   // Not a Table 1 key; hbf-train-single sets it with --grl-compat.

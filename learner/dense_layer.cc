@@ -6,10 +6,8 @@
 
 namespace hbf {
 
-DenseLayer::DenseLayer(int inputs, int units, Activation activation,
-                       int offset)
-    : inputs_(inputs), units_(units), activation_(activation),
-      offset_(offset) {
+DenseLayer::DenseLayer(int inputs, int units, Activation activation, int offset)
+    : inputs_(inputs), units_(units), activation_(activation), offset_(offset) {
   HBF_CHECK(inputs > 0 && units > 0 && offset >= 0);
 }
 
@@ -33,10 +31,9 @@ void DenseLayer::Forward(const Eigen::VectorXf& params,
   ApplyActivation(activation_, y);
 }
 
-void DenseLayer::ParameterGradients(
-    const Eigen::Ref<const Eigen::MatrixXf>& x,
-    const Eigen::Ref<const Eigen::MatrixXf>& dz,
-    Eigen::VectorXf* grads) const {
+void DenseLayer::ParameterGradients(const Eigen::Ref<const Eigen::MatrixXf>& x,
+                                    const Eigen::Ref<const Eigen::MatrixXf>& dz,
+                                    Eigen::VectorXf* grads) const {
   Weights(grads).noalias() = dz * x.transpose();
   Biases(grads) = dz.rowwise().sum();
 }
@@ -45,8 +42,7 @@ void DenseLayer::InputGradients(const Eigen::VectorXf& params,
                                 const Eigen::Ref<const Eigen::MatrixXf>& dz,
                                 int first, int count,
                                 Eigen::Ref<Eigen::MatrixXf> dx) const {
-  dx.noalias() =
-      Weights(params).middleCols(first, count).transpose() * dz;
+  dx.noalias() = Weights(params).middleCols(first, count).transpose() * dz;
 }
 
 }  // namespace hbf

@@ -61,9 +61,9 @@ class DenseLayer {
                           const Eigen::Ref<const Eigen::MatrixXf>& dz,
                           Eigen::VectorXf* grads) const;
 
-  /// dL/dx for the `count` inputs starting at `first`: W[:, first:first+count]^T
-  /// dz, written into `dx` (count x batch). Computing only the rows that are
-  /// needed saves work (the actor step needs dQ/da only).
+  /// dL/dx for the `count` inputs starting at `first`: W[:,
+  /// first:first+count]^T dz, written into `dx` (count x batch). Computing only
+  /// the rows that are needed saves work (the actor step needs dQ/da only).
   void InputGradients(const Eigen::VectorXf& params,
                       const Eigen::Ref<const Eigen::MatrixXf>& dz, int first,
                       int count, Eigen::Ref<Eigen::MatrixXf> dx) const;

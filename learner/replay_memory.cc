@@ -42,8 +42,8 @@ void ReplayMemory::Sample(Rng* rng, Minibatch* batch) const {
   HBF_CHECK(batch->obs.rows() == obs_.rows() &&
             batch->action.rows() == action_.rows());
   for (int j = 0; j < batch->size(); ++j) {
-    const auto i =
-        static_cast<Eigen::Index>(rng->UniformInt(static_cast<uint64_t>(size_)));
+    const auto i = static_cast<Eigen::Index>(
+        rng->UniformInt(static_cast<uint64_t>(size_)));
     batch->obs.col(j) = obs_.col(i);
     batch->action.col(j) = action_.col(i);
     batch->reward[j] = reward_[i];

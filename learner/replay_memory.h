@@ -11,10 +11,10 @@ namespace hbf {
 /// A minibatch, one sample per column, in the networks' float32.
 struct Minibatch {
   Minibatch(int obs_dim, int action_dim, int batch);
-  Eigen::MatrixXf obs;            // obs_dim x batch, encoded observations
-  Eigen::MatrixXf action;         // action_dim x batch, normalised to [-1, 1]
-  Eigen::RowVectorXf reward;      // unscaled rewards
-  Eigen::MatrixXf next_obs;       // obs_dim x batch
+  Eigen::MatrixXf obs;              // obs_dim x batch, encoded observations
+  Eigen::MatrixXf action;           // action_dim x batch, normalised to [-1, 1]
+  Eigen::RowVectorXf reward;        // unscaled rewards
+  Eigen::MatrixXf next_obs;         // obs_dim x batch
   Eigen::RowVectorXf continuation;  // 0 for absorbing transitions, else 1
   int size() const { return static_cast<int>(obs.cols()); }
 };

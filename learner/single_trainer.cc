@@ -124,12 +124,11 @@ SingleTrainerResult RunSingleTrainer(const SingleTrainerOptions& options) {
     if (!test) ++result.learning_episodes;
     const double now = wall();
     if (episodes) {
-      episodes->WriteRow({std::to_string(e), test ? "1" : "0",
-                          std::to_string(steps), FormatExact(episode_return),
-                          absorbed ? "1" : "0",
-                          std::to_string(result.learning_episodes),
-                          std::to_string(result.learning_steps),
-                          FormatShort(now)});
+      episodes->WriteRow(
+          {std::to_string(e), test ? "1" : "0", std::to_string(steps),
+           FormatExact(episode_return), absorbed ? "1" : "0",
+           std::to_string(result.learning_episodes),
+           std::to_string(result.learning_steps), FormatShort(now)});
     }
     if (test) {
       TestResult row{result.learning_episodes, result.learning_steps,

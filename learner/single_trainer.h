@@ -18,9 +18,9 @@ struct SingleTrainerOptions {
   std::string out_dir;           // results folder; empty = write nothing
   bool grl_compat = false;       // the original's quirks (env and targets)
   DdpgConfig ddpg;
-  std::string checkpoint_in;     // start from this checkpoint if not empty
-  bool learning = true;          // false: act (with noise) but never train
-  bool save_replay = false;      // include the replay memory in the checkpoint
+  std::string checkpoint_in;  // start from this checkpoint if not empty
+  bool learning = true;       // false: act (with noise) but never train
+  bool save_replay = false;   // include the replay memory in the checkpoint
   std::ostream* progress = nullptr;  // progress lines; null = silent
   double progress_interval_s = 5.0;  // wall seconds between progress lines
 };

@@ -20,9 +20,9 @@ int main(int argc, char** argv) {
       "environment: pendulum, cart_pole, cart_double_pole, half_cheetah")(
       "steps", po::value<int64_t>(&options.steps)->default_value(100000),
       "learning steps (checked at episode start)")(
-      "seed", po::value<uint64_t>(&options.seed)->default_value(0),
-      "run seed")("out", po::value<std::string>(&options.out_dir),
-                  "results folder (results.csv, episodes.csv, checkpoint)")(
+      "seed", po::value<uint64_t>(&options.seed)->default_value(0), "run seed")(
+      "out", po::value<std::string>(&options.out_dir),
+      "results folder (results.csv, episodes.csv, checkpoint)")(
       "grl-compat", po::bool_switch(&options.grl_compat),
       "reproduce the original code's quirks")(
       "checkpoint-in", po::value<std::string>(&options.checkpoint_in),
@@ -32,11 +32,10 @@ int main(int argc, char** argv) {
       "include the replay memory in the final checkpoint");
   const hbf::DdpgConfig defaults;
   for (const auto& key : hbf::DdpgConfigKeys()) {
-    desc.add_options()(
-        key.c_str(),
-        po::value<std::string>()->default_value(
-            hbf::GetDdpgConfigValue(defaults, key)),
-        ("DDPG " + key).c_str());
+    desc.add_options()(key.c_str(),
+                       po::value<std::string>()->default_value(
+                           hbf::GetDdpgConfigValue(defaults, key)),
+                       ("DDPG " + key).c_str());
   }
   try {
     po::variables_map vm;
@@ -48,8 +47,7 @@ int main(int argc, char** argv) {
     }
     options.learning = vm.count("no-learning") == 0;
     for (const auto& key : hbf::DdpgConfigKeys()) {
-      hbf::SetDdpgConfigValue(&options.ddpg, key,
-                              vm[key].as<std::string>());
+      hbf::SetDdpgConfigValue(&options.ddpg, key, vm[key].as<std::string>());
     }
     hbf::ValidateOrThrow(options.ddpg);
   } catch (const std::exception& e) {
@@ -62,8 +60,8 @@ int main(int argc, char** argv) {
     const hbf::SingleTrainerResult result = hbf::RunSingleTrainer(options);
     std::cout << "done: " << result.learning_steps << " learning steps, "
               << result.learning_episodes << " learning episodes, "
-              << result.updates << " updates, "
-              << result.tests.size() << " test episodes, mean of the last 10 "
+              << result.updates << " updates, " << result.tests.size()
+              << " test episodes, mean of the last 10 "
               << "test returns " << result.MeanLastTestReturns(10)
               << (result.diverged ? " (diverged)" : "") << "\n";
   } catch (const std::invalid_argument& e) {

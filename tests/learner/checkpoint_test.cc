@@ -52,8 +52,7 @@ void ExpectRefused(const std::string& path, DdpgAgent* agent,
     LoadCheckpoint(path, agent);
     FAIL() << "loaded " << path;
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
   }
 }
 
@@ -70,11 +69,12 @@ TEST(CheckpointTest, RoundTripIsBitIdentical) {
     SaveCheckpoint(a, path, replay);
     // No temporary file is left next to it.
     int files = 0;
-    for (const auto& entry : fs::directory_iterator(fs::path(path).parent_path())) {
-      files += entry.path().filename().string().find(".tmp") ==
-                       std::string::npos
-                   ? 0
-                   : 1;
+    for (const auto& entry :
+         fs::directory_iterator(fs::path(path).parent_path())) {
+      files +=
+          entry.path().filename().string().find(".tmp") == std::string::npos
+              ? 0
+              : 1;
     }
     EXPECT_EQ(files, 0);
     DdpgAgent b(Small(), 3, Bound(-2), Bound(2), /*member_seed=*/77, 88);
@@ -110,8 +110,8 @@ TEST(CheckpointTest, CorruptTruncatedAndMismatchedFilesAreRefused) {
   DdpgAgent b(Small(), 3, Bound(-2), Bound(2), 5, 6);
   const Eigen::VectorXf before = b.ddpg().actor().params();
 
-  for (const size_t where : {size_t(3), size_t(40), bytes.size() / 2,
-                             bytes.size() - 2}) {
+  for (const size_t where :
+       {size_t(3), size_t(40), bytes.size() / 2, bytes.size() - 2}) {
     std::string flipped = bytes;
     flipped[where] = static_cast<char>(flipped[where] ^ 0x10);
     const std::string p = TempPath("flipped.bin");

@@ -70,8 +70,8 @@ TEST(DdpgAgentTest, ReplayScheduleFollowsTheOriginal) {
     }
     // Updates while samples < steps_since_warmup * replay_steps.
     const int64_t steps = std::max(0, t - c.observation_steps + 1);
-    const int64_t expected = (steps * c.replay_steps + c.batch_size - 1) /
-                             c.batch_size;
+    const int64_t expected =
+        (steps * c.replay_steps + c.batch_size - 1) / c.batch_size;
     EXPECT_EQ(total, expected) << t;
   }
   EXPECT_EQ(agent.stats().updates, total);

@@ -180,7 +180,8 @@ struct RefDdpg {
     for (int j = 0; j < batch; ++j) {
       const Vd a2 = Actor(actor_t, s2.col(j), &h1, &h2);
       const double y =
-          rs * r[j] + cont[j] * gamma * Critic(critic_t, s2.col(j), a2, &g1, &x2, &g2);
+          rs * r[j] +
+          cont[j] * gamma * Critic(critic_t, s2.col(j), a2, &g1, &x2, &g2);
       const double q = Critic(critic, s.col(j), a.col(j), &g1, &x2, &g2);
       const double dq = 2 * (q - y) / batch;
       dc.layers[2].w += dq * g2.transpose();
@@ -265,11 +266,10 @@ TEST(DdpgTest, UpdateMatchesHandComputedReference) {
   for (int update = 0; update < 3; ++update) {
     FillBatch(&ddpg.batch(), &rng);
     const Minibatch& b = ddpg.batch();
-    const auto [cg, ag] =
-        ref.Update(b.obs.cast<double>(), b.action.cast<double>(),
-                   b.reward.transpose().cast<double>(),
-                   b.next_obs.cast<double>(),
-                   b.continuation.transpose().cast<double>());
+    const auto [cg, ag] = ref.Update(
+        b.obs.cast<double>(), b.action.cast<double>(),
+        b.reward.transpose().cast<double>(), b.next_obs.cast<double>(),
+        b.continuation.transpose().cast<double>());
     const Ddpg::UpdateResult result = ddpg.Update();
     ASSERT_TRUE(result.finite);
     EXPECT_LT((ddpg.critic().grads().cast<double>() - cg).cwiseAbs().maxCoeff(),

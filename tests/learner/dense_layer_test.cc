@@ -59,9 +59,9 @@ TEST_P(DenseLayerGradientTest, MatchesFiniteDifferences) {
     Eigen::MatrixXf plus = x, minus = x;
     plus(k) += h;
     minus(k) -= h;
-    const double fd = (Loss(layer, params, plus, c) -
-                       Loss(layer, params, minus, c)) /
-                      (double(plus(k)) - double(minus(k)));
+    const double fd =
+        (Loss(layer, params, plus, c) - Loss(layer, params, minus, c)) /
+        (double(plus(k)) - double(minus(k)));
     EXPECT_NEAR(dx(k), fd, 2e-3 + 2e-3 * std::abs(fd)) << "input " << k;
   }
 }
@@ -69,15 +69,16 @@ TEST_P(DenseLayerGradientTest, MatchesFiniteDifferences) {
 INSTANTIATE_TEST_SUITE_P(
     AllActivations, DenseLayerGradientTest,
     ::testing::Values(Activation::kRelu, Activation::kSoftmax,
-                      Activation::kTanh, Activation::kSigmoid,
-                      Activation::kElu, Activation::kLinear),
+                      Activation::kTanh, Activation::kSigmoid, Activation::kElu,
+                      Activation::kLinear),
     [](const ::testing::TestParamInfo<Activation>& param_info) {
       return ActivationName(param_info.param);
     });
 
 TEST(DenseLayerTest, GlorotInit) {
   const DenseLayer layer(300, 100, Activation::kRelu, 0);
-  Eigen::VectorXf params = Eigen::VectorXf::Constant(layer.parameter_count(), 5);
+  Eigen::VectorXf params =
+      Eigen::VectorXf::Constant(layer.parameter_count(), 5);
   Rng rng(1);
   layer.InitGlorot(&params, &rng);
   const double limit = std::sqrt(6.0 / 400.0);

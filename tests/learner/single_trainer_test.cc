@@ -25,10 +25,9 @@ std::vector<std::string> Lines(const std::string& path) {
 }
 
 TEST(SingleTrainerTest, ProtocolAndFiles) {
-  const std::string out =
-      (fs::temp_directory_path() /
-       ("hbf_single_trainer_" + std::to_string(::getpid())))
-          .string();
+  const std::string out = (fs::temp_directory_path() /
+                           ("hbf_single_trainer_" + std::to_string(::getpid())))
+                              .string();
   SingleTrainerOptions o;
   o.env = "pendulum";
   o.steps = 2050;  // 21 learning episodes of 100 steps, checked at start
