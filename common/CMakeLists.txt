@@ -23,3 +23,7 @@ target_link_libraries(hbf_common PUBLIC Eigen3::Eigen lcm::lcm
 add_library(hbf_run_config STATIC run_config.cc)
 target_link_libraries(hbf_run_config PUBLIC hbf_common hbf_learner hbf_arbiter
                       hbf_envs)
+
+# hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
+add_executable(hbf-logger logger_main.cc)
+target_link_libraries(hbf-logger PRIVATE hbf_common)

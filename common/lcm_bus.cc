@@ -1,5 +1,6 @@
 #include "common/lcm_bus.h"
 
+#include <cerrno>
 #include <stdexcept>
 #include <string>
 
@@ -89,8 +90,12 @@ LcmBus::~LcmBus() = default;
 
 int LcmBus::HandleTimeout(int timeout_ms) {
   // LCM dispatches at most one message per call.
+  errno = 0;
   const int status = lcm_->handleTimeout(timeout_ms);
-  if (status < 0) throw std::runtime_error("LCM receive failed on " + url_);
+  if (status < 0) {
+    if (errno == EINTR) return 0;  // a signal: the caller checks for a stop
+    throw std::runtime_error("LCM receive failed on " + url_);
+  }
   return status > 0 ? 1 : 0;
 }
 

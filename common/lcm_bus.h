@@ -101,6 +101,20 @@ class LcmBus {
     subscriptions_.push_back(std::move(sub));
   }
 
+  /// Subscribes `handler` to the raw bytes of every message on channels
+  /// matching `channel_regex`, undecoded (e.g. to record a log).
+  void SubscribeRaw(
+      const std::string& channel_regex,
+      std::function<void(const lcm::ReceiveBuffer&, const std::string&)>
+          handler) {
+    auto sub = std::make_unique<RawSubscription>(this, std::move(handler));
+    lcm::Subscription* raw =
+        lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw,
+                        static_cast<SubscriptionBase*>(sub.get()));
+    raw->setQueueCapacity(0);
+    subscriptions_.push_back(std::move(sub));
+  }
+
   /// Dispatches one message, waiting at most `timeout_ms` for it. Returns 1
   /// when a message was handled, 0 on timeout. Throws on a transport error.
   int HandleTimeout(int timeout_ms);
@@ -143,6 +157,20 @@ class LcmBus {
     LcmBus* bus;
     std::function<void(const Msg&, const std::string&)> handler;
     bool filter_run;
+  };
+
+  struct RawSubscription : SubscriptionBase {
+    RawSubscription(
+        LcmBus* bus_in,
+        std::function<void(const lcm::ReceiveBuffer&, const std::string&)> fn)
+        : bus(bus_in), handler(std::move(fn)) {}
+    void OnRaw(const lcm::ReceiveBuffer* buffer,
+               const std::string& channel) override {
+      bus->counters_.delivered++;
+      handler(*buffer, channel);
+    }
+    LcmBus* bus;
+    std::function<void(const lcm::ReceiveBuffer&, const std::string&)> handler;
   };
 
   std::string url_;

@@ -48,6 +48,8 @@ Settings MakeRunSettings() {
       {"run.peer_timeout_s", "5",
        "seconds of silence after which the sim or the arbiter is lost"},
       {"run.progress", "true", "print a progress line"},
+      {"run.record_actions", "false",
+       "write every executed action to actions.csv in the run folder"},
       {"lcm.url", kDefaultLcmUrl, "LCM URL (each run its own port)"},
       {"lcm.recv_buf_size", std::to_string(kDefaultReceiveBufferBytes),
        "kernel receive buffer asked for udpm sockets, bytes"},
@@ -105,6 +107,7 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.start_timeout_s = s.GetDouble("run.start_timeout_s", 0, 86400);
   c.peer_timeout_s = s.GetDouble("run.peer_timeout_s", 0.5, 3600);
   c.progress = s.GetBool("run.progress");
+  c.record_actions = s.GetBool("run.record_actions");
 
   c.lcm_url = s.GetString("lcm.url");
   try {

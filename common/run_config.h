@@ -35,6 +35,7 @@ struct RunConfig {
   double start_timeout_s = 60;
   double peer_timeout_s = 5;  // silence after which the sim/arbiter is lost
   bool progress = true;
+  bool record_actions = false;  // actions.csv: every executed action
   // [lcm]
   std::string lcm_url;
   int recv_buf_size = 0;

@@ -6,7 +6,7 @@
 #   launch_scripts/run_local.sh CONFIG.ini [CONFIG.ini ...] [options]
 #                               [--section.key value ...]
 # options:
-#   --log            record every channel with lcm-logger into <run>/run.lcmlog
+#   --log            record every channel into <run>/run.lcmlog (hbf-logger)
 #   --port P         LCM port of the run (default: a free one in 7700-7999)
 #   --ttl 0|1        0 = this host only (default); 1 = learners on the LAN
 #   --members A-B    start only these members here (others may join from
@@ -52,7 +52,7 @@ while [ $# -gt 0 ]; do
 done
 case "$ttl" in 0|1) ;; *) die "--ttl must be 0 or 1, not '$ttl'" ;; esac
 
-for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner; do
+for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner common/hbf-logger; do
   [ -x "$build_dir/$b" ] || { echo "run_local.sh: $build_dir/$b is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
 done
 sim_bin="$build_dir/sim/hbf-sim"
@@ -78,7 +78,7 @@ fi
 url="udpm://239.255.76.67:$port?ttl=$ttl"
 
 # Validate the whole configuration before anything starts.
-run_id=$(( $(od -An -N8 -tu8 /dev/urandom | tr -d ' ') % 4000000000000000000 + 1 ))
+run_id=$(( ($(od -An -N4 -tu4 /dev/urandom) << 28) + $(od -An -N4 -tu4 /dev/urandom) + 1 ))
 has_key() { local k; for k in "${sim_args[@]}"; do [ "$k" = "$1" ] && return 0; done; return 1; }
 has_key --run.run_id || sim_args+=(--run.run_id "$run_id")
 has_key --lcm.url || sim_args+=(--lcm.url "$url")
@@ -141,8 +141,8 @@ trap 'stopped=1' INT TERM
 echo "run_local.sh: run $run_id, $n members of $env_name, on $url"
 echo "run_local.sh: run folder $out (process output in $out/logs/)"
 if [ "$log" -eq 1 ]; then
-  command -v lcm-logger >/dev/null || { echo "run_local.sh: lcm-logger missing (apt-get install liblcm-bin)" >&2; exit 1; }
-  start logger "$out/logs/lcm-logger.log" lcm-logger -q -f -l "$url&recv_buf_size=8388608" "$out/run.lcmlog"
+  # hbf-logger, not Debian's lcm-logger: see docs/running.md, "Logging".
+  start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" --output "$out/run.lcmlog"
 fi
 start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" --run-id "$run_id" --out "$out"
 for m in $(seq "$first" "$last"); do
@@ -182,10 +182,15 @@ while [ -z "$sim_code" ]; do
   fi
 done
 
-# The others end on the sim's run-end message; give them time to write.
+# The others end on the sim's run-end message; give them time to write,
+# then stop the logger (which never ends by itself).
 others_code=0
 for _ in $(seq 1 300); do
-  alive=0; for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+  alive=0
+  for i in "${!pids[@]}"; do
+    [ "${names[$i]}" = logger ] && continue
+    kill -0 "${pids[$i]}" 2>/dev/null && alive=1
+  done
   [ "$alive" -eq 0 ] && break
   sleep 0.1
 done

@@ -131,6 +131,7 @@ class SimProcess::Impl {
   // Output files.
   std::unique_ptr<CsvWriter> results_;
   std::unique_ptr<CsvWriter> episodes_csv_;
+  std::unique_ptr<CsvWriter> actions_csv_;
 };
 
 SimProcess::SimProcess(RunConfig config, std::string effective_ini)
@@ -174,6 +175,14 @@ void SimProcess::Impl::PrepareRunFolder() {
       std::vector<std::string>{"episode", "test", "steps", "return", "absorbed",
                                "learning_episodes", "learning_steps",
                                "wall_s"});
+  if (config_.record_actions) {
+    std::vector<std::string> header = {"step", "test", "safe"};
+    for (int i = 0; i < env_->Spec().action_dim; ++i) {
+      header.push_back("a" + std::to_string(i));
+    }
+    actions_csv_ =
+        std::make_unique<CsvWriter>(config_.out + "/actions.csv", header);
+  }
 }
 
 void SimProcess::Impl::WriteStatus(const std::string& status) {
@@ -321,6 +330,14 @@ bool SimProcess::Impl::WaitForAction(int64_t step, Eigen::VectorXd* action) {
       (*action)[i] = std::clamp(static_cast<double>(msg.action[i]),
                                 spec.action_min[i], spec.action_max[i]);
     }
+  }
+  if (actions_csv_) {
+    std::vector<std::string> row = {std::to_string(step), msg.test ? "1" : "0",
+                                    msg.safe_action ? "1" : "0"};
+    for (int i = 0; i < spec.action_dim; ++i) {
+      row.push_back(FormatExact((*action)[i]));
+    }
+    actions_csv_->WriteRow(row);
   }
   if (!msg.test) {
     decided_learning_steps_++;
