@@ -1,26 +1,49 @@
 // hbf-sim: the environment and experiment loop of one run (docs/running.md).
 //   hbf-sim --config configs/pendulum/good.ini [--section.key value ...]
+//   hbf-sim --check ...   validates, prints the effective config, exits
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "common/process_main.h"
 #include "common/run_config.h"
 #include "common/signals.h"
+#include "sim/env_factory.h"
 #include "sim/sim_process.h"
 
 int main(int argc, char** argv) {
   return hbf::RunMain("hbf-sim", [&]() -> int {
+    // --check is ours; everything else is a configuration key or file.
+    bool check_only = false;
+    std::vector<const char*> args;
+    for (int i = 0; i < argc; ++i) {
+      if (i > 0 && std::strcmp(argv[i], "--check") == 0) {
+        check_only = true;
+      } else {
+        args.push_back(argv[i]);
+      }
+    }
     hbf::Settings settings = hbf::MakeRunSettings();
     std::string help;
-    if (!settings.ParseCommandLine(argc, argv, &help)) {
+    if (!settings.ParseCommandLine(static_cast<int>(args.size()), args.data(),
+                                   &help)) {
       std::printf(
           "hbf-sim: runs the environment and the experiment of one run.\n"
-          "usage: hbf-sim --config FILE.ini [--section.key value ...]\n\n%s",
+          "usage: hbf-sim --config FILE.ini [--section.key value ...]\n"
+          "       hbf-sim --check ...  (validate and print the effective "
+          "configuration)\n\n%s",
           help.c_str());
       return hbf::kExitOk;
     }
     const hbf::RunConfig config = hbf::ResolveRunConfig(&settings);
     const std::string effective = settings.ToIni();
+    if (check_only) {
+      // The environment must build too (e.g. the half-cheetah model loads).
+      hbf::MakeEnvironment(config.env, config.env_options);
+      std::fputs(effective.c_str(), stdout);
+      return hbf::kExitOk;
+    }
     std::fprintf(stderr, "[sim] effective configuration:\n%s",
                  effective.c_str());
     hbf::InstallStopHandlers();
