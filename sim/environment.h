@@ -10,17 +10,17 @@ namespace hbf {
 
 /// Dimensions and bounds of an environment, fixed at construction.
 struct EnvSpec {
-  std::string name;            // pendulum, cart_pole, cart_double_pole, half_cheetah
-  int state_dim = 0;           // raw state width (without the time variable)
-  int observation_dim = 0;     // raw observation width
-  int encoded_dim = 0;         // width of the encoded observation the networks see
-  int action_dim = 0;          // action width
+  std::string name;   // pendulum, cart_pole, cart_double_pole, half_cheetah
+  int state_dim = 0;  // raw state width (without the time variable)
+  int observation_dim = 0;  // raw observation width
+  int encoded_dim = 0;      // width of the encoded observation the networks see
+  int action_dim = 0;       // action width
   Eigen::VectorXd action_min;  // per-dimension action bounds, action units
   Eigen::VectorXd action_max;
   Eigen::VectorXd observation_min;  // declared raw observation bounds used
   Eigen::VectorXd observation_max;  // by the encoding (normalisation)
-  int max_episode_steps = 0;   // time limit in control steps
-  double control_step_s = 0;   // simulated seconds per control step
+  int max_episode_steps = 0;        // time limit in control steps
+  double control_step_s = 0;        // simulated seconds per control step
 };
 
 /// What one control step returned.

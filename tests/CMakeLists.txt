@@ -40,3 +40,8 @@ add_subdirectory(learner)
 add_subdirectory(arbiter)
 add_subdirectory(integration)
 add_subdirectory(benchmark)
+
+# Every C++ file is clang-formatted (Google style, docs/style.md).
+add_test(NAME clang_format_check
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh"
+                 "${PROJECT_SOURCE_DIR}")

@@ -125,7 +125,8 @@ TEST(SettingsTest, IncludedFilesAreOverriddenByTheIncludingFile) {
   s.ParseIniFile(dir + "/settings_top.ini");
   EXPECT_EQ(s.GetInt("run.steps", 0, 1000), 200);
   EXPECT_EQ(s.GetString("run.env"), "cart_pole");
-  std::ofstream(dir + "/settings_cycle.ini") << "include = settings_cycle.ini\n";
+  std::ofstream(dir + "/settings_cycle.ini")
+      << "include = settings_cycle.ini\n";
   EXPECT_THROW(s.ParseIniFile(dir + "/settings_cycle.ini"), ConfigError);
   std::ofstream(dir + "/settings_missing.ini") << "include = nowhere.ini\n";
   EXPECT_THROW(s.ParseIniFile(dir + "/settings_missing.ini"), ConfigError);
