@@ -26,8 +26,10 @@ void DenseLayer::InitGlorot(Eigen::VectorXf* params, Rng* rng) const {
 void DenseLayer::Forward(const Eigen::VectorXf& params,
                          const Eigen::Ref<const Eigen::MatrixXf>& x,
                          Eigen::Ref<Eigen::MatrixXf> y) const {
-  y.noalias() = Weights(params) * x;
-  y.colwise() += Biases(params);
+  // Bias first, then accumulate the product: saves the zero fill that
+  // `y = W x` does before its GEMM, and a second pass for the bias.
+  y.colwise() = Biases(params);
+  y.noalias() += Weights(params) * x;
   ApplyActivation(activation_, y);
 }
 

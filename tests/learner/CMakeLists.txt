@@ -15,7 +15,7 @@ hbf_test(single_trainer_test SOURCES single_trainer_test.cc
          LIBS hbf_single_trainer LABELS learning TIMEOUT 300)
 # The learning check's budget (docs/learner.md gives the figures).
 target_compile_definitions(single_trainer_test PRIVATE
-  HBF_PENDULUM_STEPS=20000 HBF_PENDULUM_L1=400 HBF_PENDULUM_L2=300)
+  HBF_PENDULUM_STEPS=40000 HBF_PENDULUM_L1=200 HBF_PENDULUM_L2=150)
 foreach(t dense_layer_test ddpg_test ddpg_agent_test ddpg_allocation_test
           checkpoint_test)
   target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)

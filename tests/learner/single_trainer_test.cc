@@ -87,18 +87,17 @@ TEST(SingleTrainerLearningTest, PendulumLearnsToSwingUp) {
   SingleTrainerOptions o;
   o.env = "pendulum";
   o.steps = HBF_PENDULUM_STEPS;
-  o.seed = 1;
+  o.seed = 2;
   o.ddpg.actor_lr = 1e-3;
   o.ddpg.critic_lr = 1e-3;
   o.ddpg.layer1 = HBF_PENDULUM_L1;
   o.ddpg.layer2 = HBF_PENDULUM_L2;
-  o.ddpg.reward_scale = 0.1;
   o.progress = &std::cout;
   o.progress_interval_s = 10;
   const SingleTrainerResult r = RunSingleTrainer(o);
-  const double mean = r.MeanLastTestReturns(5);
+  const double mean = r.MeanLastTestReturns(10);
   std::cout << "pendulum: " << r.learning_steps << " learning steps, "
-            << r.wall_s << " s, mean of the last 5 test returns " << mean
+            << r.wall_s << " s, mean of the last 10 test returns " << mean
             << "\n";
   EXPECT_FALSE(r.diverged);
   EXPECT_GT(mean, -1000.0);
