@@ -149,7 +149,8 @@ for m in $(seq "$first" "$last"); do
   start "learner $m" "$(printf '%s/logs/learner_%02d.log' "$out" "$m")" \
     "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" --run-id "$run_id" --out "$out"
 done
-"$sim_bin" "${sim_args[@]}" 2> >(tee "$out/logs/sim.log" >&2) &
+# tee ignores SIGINT, so Ctrl-C cannot cut off the sim's last words.
+"$sim_bin" "${sim_args[@]}" 2> >(trap '' INT TERM; exec tee "$out/logs/sim.log" >&2) &
 sim_pid=$!
 
 # Watch the group until the sim ends.
@@ -166,7 +167,7 @@ while [ -z "$sim_code" ]; do
   done_pid=""
   wait -n -p done_pid "$sim_pid" "${pids[@]}"
   code=$?
-  [ -z "$done_pid" ] && continue  # interrupted by a signal
+  [ -z "${done_pid:-}" ] && continue  # interrupted by a signal
   if [ "$done_pid" = "$sim_pid" ]; then sim_code=$code; break; fi
   role=$(role_of "$done_pid"); forget "$done_pid"
   if [ "$code" -ne 0 ]; then

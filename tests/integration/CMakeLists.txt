@@ -5,3 +5,5 @@ set(HBF_PROCESS_TARGETS hbf-sim hbf-arbiter hbf-learner hbf-arbiter-offline
 
 hbf_test(whole_run_test LIBS hbf_common NETNS TIMEOUT 900 LABELS integration)
 add_dependencies(whole_run_test ${HBF_PROCESS_TARGETS})
+hbf_test(bad_input_test LIBS hbf_common NETNS TIMEOUT 120 LABELS integration)
+add_dependencies(bad_input_test ${HBF_PROCESS_TARGETS})

@@ -1,6 +1,10 @@
 // Whole runs through launch_scripts/run_local.sh: real hbf-sim, hbf-arbiter
 // and 16 hbf-learner processes over real LCM udpm, inside this test's own
 // network namespace.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <string>
 
@@ -88,6 +92,83 @@ TEST(WholeRunTest, PendulumSixteenLearnersCompletesAndIsDeterministic) {
       dir + "/a/run.lcmlog --compare --output " + dir + "/offline.csv");
   EXPECT_EQ(offline.exit_code, 0) << offline.output;
   EXPECT_GT(ReadCsv(dir + "/offline.csv").size(), 2000u);
+}
+
+TEST(WholeRunTest, HalfCheetahSixteenLearnersPastTheWarmUp) {
+  const std::string dir = FreshDir("cheetah16");
+  // Three 1000-step episodes: one of warm-up (observation_steps 1000), two
+  // with replay updates (256 samples / batch 128 = 2 per step).
+  const auto run = RunCommand(
+      "launch_scripts/run_local.sh configs/half_cheetah/good.ini "
+      "--run.steps 3000 --run.test_interval 2 --run.out " +
+      dir + "/run");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ExpectCompleteRunFolder(dir + "/run", 16, 1);
+  EXPECT_NE(
+      ReadText(dir + "/run/versions.txt").find("half_cheetah_model_fnv1a64 "),
+      std::string::npos);
+  const auto episodes = ReadCsv(dir + "/run/episodes.csv");
+  ASSERT_EQ(episodes.size(), 5u);  // header, 2 learning, 1 test, 1 learning
+  EXPECT_EQ(Column(episodes, "steps"),
+            (std::vector<double>{1000, 1000, 1000, 1000}));
+  const auto learner = ReadCsv(dir + "/run/learner_03.csv");
+  double updates = 0;
+  for (double u : Column(learner, "updates")) updates += u;
+  EXPECT_GE(updates, 2 * 2000 - 4);
+}
+
+TEST(WholeRunTest, CtrlCStopsTheGroupCleanly) {
+  const std::string dir = FreshDir("sigint");
+  // The script gets a process group of its own and SIGINT goes to the whole
+  // group, as Ctrl-C in a terminal does.
+  const std::string command =
+      "cd '" + testing::SourceDir() + "' && HBF_BUILD_DIR='" +
+      testing::BinaryDir() +
+      "' exec launch_scripts/run_local.sh configs/pendulum/good.ini "
+      "--run.steps 100000 --run.out " +
+      dir + "/run > " + dir + "/out.txt 2>&1";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  // Wait until the run is stepping (past the warm-up start), then stop it.
+  for (int i = 0; i < 600; ++i) {
+    if (ReadText(dir + "/run/logs/sim.log").find("steps 1/") !=
+        std::string::npos) {
+      break;
+    }
+    usleep(100'000);
+  }
+  sleep(3);
+  ASSERT_EQ(kill(-pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << ReadText(dir + "/out.txt");
+  EXPECT_EQ(ReadText(dir + "/run/status").rfind("stopped: ", 0), 0u)
+      << ReadText(dir + "/run/status");
+  // What was written so far is intact and every learner checkpointed.
+  const auto episodes = ReadCsv(dir + "/run/episodes.csv");
+  ASSERT_GE(episodes.size(), 1u);
+  for (size_t r = 1; r < episodes.size(); ++r) {
+    EXPECT_EQ(episodes[r].size(), 8u);
+  }
+  for (int m = 0; m < 16; ++m) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/run/checkpoints/member_%02d.ckpt", m);
+    EXPECT_FALSE(ReadText(dir + name).empty()) << name;
+  }
+  // Nothing of the group is left running (tee may take a moment to see the
+  // end of the sim's output).
+  int alive = 0;
+  for (int i = 0; i < 50 && (alive = kill(-pid, 0)) == 0; ++i) {
+    usleep(100'000);
+  }
+  EXPECT_EQ(alive, -1);
 }
 
 }  // namespace
