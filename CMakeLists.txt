@@ -25,6 +25,13 @@ if(HBF_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Eigen's matrix product packs its operands into blocks that it places on
+# the stack up to EIGEN_STACK_ALLOCATION_LIMIT bytes and on the heap above.
+# The 400x300 layers need blocks of a few hundred KiB, so the limit is raised
+# to keep every DDPG update free of heap allocation (tests/learner checks
+# it). Global: every translation unit instantiating Eigen must agree (ODR).
+add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=4194304)
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HbfDependencies)
 include(LcmTypes)

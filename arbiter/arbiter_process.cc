@@ -117,6 +117,8 @@ class ArbiterProcess::Impl {
   std::vector<int64_t> run_active_steps_;
   int64_t run_learning_steps_ = 0;
 
+  final_action_t last_action_;  // repeated when its step is repeated
+  int64_t repeated_actions_ = 0;
   int8_t state_ = 0;
   bool ended_ = false;
   int64_t last_status_us_ = 0;
@@ -238,7 +240,14 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
   sim_seen_us_ = MonotonicMicros();
   if (state_ == 1) state_ = 2;
   if (msg.step <= last_seen_step_) {
-    ignored_++;  // duplicate or old step message
+    if (msg.step == last_decided_step_ && msg.needs_action) {
+      // The sim repeats a step whose action it did not get: say it again.
+      last_action_.utime = WallMicros();
+      bus_->Publish(kActionChannel, last_action_);
+      repeated_actions_++;
+    } else {
+      ignored_++;  // duplicate or old step message
+    }
     return;
   }
   last_seen_step_ = msg.step;
@@ -344,6 +353,7 @@ void ArbiterProcess::Impl::Decide() {
       std::min<int64_t>(INT32_MAX, start - pending_since_us_));
   msg.decide_us = static_cast<int32_t>(decided - start);
   bus_->Publish(kActionChannel, msg);
+  last_action_ = msg;
 
   // Book-keeping.
   steps_decided_++;
@@ -435,6 +445,7 @@ void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
   text += "proposals_invalid " + std::to_string(invalid_) + "\n";
   text += "proposals_ignored " + std::to_string(ignored_) + "\n";
   text += "safe_actions " + std::to_string(safe_actions_) + "\n";
+  text += "actions_repeated " + std::to_string(repeated_actions_) + "\n";
   text += "bus_undecodable " +
           std::to_string(bus_->counters().decode_errors.load()) + "\n";
   text += "bus_foreign_run " +

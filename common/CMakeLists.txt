@@ -27,3 +27,7 @@ target_link_libraries(hbf_run_config PUBLIC hbf_common hbf_learner hbf_arbiter
 # hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
 add_executable(hbf-logger logger_main.cc)
 target_link_libraries(hbf-logger PRIVATE hbf_common)
+
+# hbf-checkpoint: asks the learners of a running run to checkpoint.
+add_executable(hbf-checkpoint checkpoint_request_main.cc)
+target_link_libraries(hbf-checkpoint PRIVATE hbf_common hbf_lcmtypes)

@@ -77,6 +77,8 @@ class LcmBus {
       counters_.publish_errors++;
       return false;
     }
+    // LCM's udpm publish is thread-safe, tcpq's is not: serialise here.
+    std::lock_guard<std::mutex> lock(publish_mutex_);
     if (lcm_->publish(channel, buffer.data(), static_cast<unsigned>(size)) !=
         0) {
       counters_.publish_errors++;
@@ -177,6 +179,7 @@ class LcmBus {
   std::unique_ptr<lcm::LCM> lcm_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
   std::atomic<int64_t> run_filter_{0};
+  std::mutex publish_mutex_;
   BusCounters counters_;
 };
 

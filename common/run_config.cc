@@ -47,6 +47,9 @@ Settings MakeRunSettings() {
        "seconds to wait for all members before starting with those present"},
       {"run.peer_timeout_s", "5",
        "seconds of silence after which the sim or the arbiter is lost"},
+      {"run.resend_ms", "1000",
+       "repeat a step whose action has not come after this many ms (a lost "
+       "message must not stall the run)"},
       {"run.progress", "true", "print a progress line"},
       {"run.record_actions", "false",
        "write every executed action to actions.csv in the run folder"},
@@ -106,6 +109,7 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.env_options.half_cheetah_model = s.GetString("run.half_cheetah_model");
   c.start_timeout_s = s.GetDouble("run.start_timeout_s", 0, 86400);
   c.peer_timeout_s = s.GetDouble("run.peer_timeout_s", 0.5, 3600);
+  c.resend_ms = s.GetDouble("run.resend_ms", 10, 3.6e6);
   c.progress = s.GetBool("run.progress");
   c.record_actions = s.GetBool("run.record_actions");
 
@@ -145,6 +149,7 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.heartbeat_hz = s.GetDouble("learner.heartbeat_hz", 1, 1000);
   c.save_replay = s.GetBool("learner.save_replay");
   c.checkpoint_dir = s.GetString("learner.checkpoint_dir");
+  c.checkpoint_dir_set = !c.checkpoint_dir.empty();
   if (c.checkpoint_dir.empty()) c.checkpoint_dir = c.out + "/checkpoints";
 
   // Members: [ddpg] for all, [member.N] per member.

@@ -34,6 +34,8 @@ struct RunConfig {
   std::string out;  // run folder
   double start_timeout_s = 60;
   double peer_timeout_s = 5;  // silence after which the sim/arbiter is lost
+  double resend_ms = 1000;    // repeat an unanswered step this often
+  bool checkpoint_dir_set = false;  // learner.checkpoint_dir given explicitly
   bool progress = true;
   bool record_actions = false;  // actions.csv: every executed action
   // [lcm]

@@ -17,9 +17,11 @@
 # Any --section.key value (e.g. --run.steps 5000) overrides the config.
 #
 # Exit codes: 0 the run completed and every process exited cleanly;
-# 1 the run failed (the sim or the arbiter failed or was lost);
+# 1 the run failed (the sim or the arbiter failed or was lost, or with
+#   --strict a learner failed);
 # 2 bad configuration or arguments; 3 stopped (Ctrl-C / SIGTERM);
-# 4 the run completed, but some learner process failed.
+# 4 the run completed, but a learner failed during it, or a process
+#   exited with an error after it.
 set -uo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -155,6 +157,7 @@ sim_pid=$!
 
 # Watch the group until the sim ends.
 sim_code=""
+group_failed=0
 failed_members=()
 role_of() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { echo "${names[$i]}"; return; }; done; }
 forget() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { unset 'pids[i]' 'names[i]'; pids=("${pids[@]}"); names=("${names[@]}"); return; }; done; }
@@ -175,9 +178,10 @@ while [ -z "$sim_code" ]; do
       learner*)
         echo "run_local.sh: $role exited with code $code (see its log); the run goes on without it" >&2
         failed_members+=("${role#learner }")
-        if [ "$strict" -eq 1 ]; then kill -TERM "$sim_pid" 2>/dev/null; fi ;;
+        if [ "$strict" -eq 1 ]; then group_failed=1; kill -TERM "$sim_pid" 2>/dev/null; fi ;;
       *)
         echo "run_local.sh: $role exited with code $code; stopping the run" >&2
+        group_failed=1
         kill -TERM "$sim_pid" 2>/dev/null ;;
     esac
   fi
@@ -205,6 +209,10 @@ for i in "${!pids[@]}"; do
   fi
 done
 
+if [ "$group_failed" -eq 1 ]; then
+  echo "run_local.sh: the run failed; files so far are in $out" >&2
+  exit 1
+fi
 if [ "$sim_code" -eq 0 ] && [ "${#failed_members[@]}" -gt 0 ]; then
   echo "run_local.sh: the run completed without member(s) ${failed_members[*]}" >&2
   exit 4

@@ -1,11 +1,7 @@
 # learner/: one DDPG learner (docs/learner.md).
 
-# Eigen's matrix product packs its operands into blocks that it places on
-# the stack up to EIGEN_STACK_ALLOCATION_LIMIT bytes and on the heap above.
-# The 400x300 layers need blocks of a few hundred KiB, so the limit is raised
-# to keep every update free of heap allocation (tests/learner checks it).
-# PUBLIC: every translation unit that instantiates the products must agree.
-set(HBF_EIGEN_STACK_LIMIT 4194304)
+# EIGEN_STACK_ALLOCATION_LIMIT is raised for the whole project (root
+# CMakeLists.txt) so that DDPG updates never allocate.
 
 add_library(hbf_learner STATIC
   activation.cc
@@ -23,8 +19,6 @@ target_link_libraries(hbf_learner PUBLIC hbf_common Eigen3::Eigen)
 target_compile_options(hbf_learner PRIVATE -Wno-maybe-uninitialized)
 # Lets the fused Adam loop use vector sqrt (errno is never read).
 set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-target_compile_definitions(hbf_learner PUBLIC
-  EIGEN_STACK_ALLOCATION_LIMIT=${HBF_EIGEN_STACK_LIMIT})
 
 # The single-agent trainer: library code (testable) and a thin main.
 add_library(hbf_single_trainer STATIC single_trainer.cc)

@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/channels.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/settings.h"
@@ -50,9 +51,10 @@ int main(int argc, char** argv) {
     } catch (const po::error& e) {
       throw hbf::ConfigError(std::string("command line: ") + e.what());
     }
-    if (options.member < 0 || options.member >= 64) {
+    if (options.member < 0 || options.member >= hbf::kMaxMembers) {
       throw hbf::ConfigError("--member " + std::to_string(options.member) +
-                             ": accepted 0..63");
+                             ": accepted 0.." +
+                             std::to_string(hbf::kMaxMembers - 1));
     }
     hbf::ValidateLcmUrl(options.lcm_url);
     hbf::InstallStopHandlers();

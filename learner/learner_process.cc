@@ -104,6 +104,9 @@ class LearnerProcess::Impl {
   int64_t episode_updates_start_ = 0;
   int64_t episode_steps_ = 0;
   Eigen::VectorXd obs_, prev_obs_, prev_action_;
+  proposal_t last_proposal_;  // repeated when its step is repeated
+  int64_t repeated_proposals_ = 0;
+  int64_t last_checkpoint_request_utime_ = 0;
   std::unique_ptr<CsvWriter> episodes_csv_;
 
   // Heartbeat, published from its own thread.
@@ -158,6 +161,11 @@ void LearnerProcess::Impl::JoinRun() {
   bus_->SetRunFilter(announce_->run_id);
   member_ = config_.members[static_cast<size_t>(options_.member)];
   out_ = options_.out.empty() ? config_.out : options_.out;
+  if (!options_.out.empty() && !config_.checkpoint_dir_set) {
+    // A learner given its own folder (e.g. on another machine) keeps its
+    // checkpoints there too.
+    config_.checkpoint_dir = out_ + "/checkpoints";
+  }
 }
 
 void LearnerProcess::Impl::BuildAgent() {
@@ -284,8 +292,20 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
     return;
   }
   const SequenceTracker::Verdict verdict = steps_.Observe(msg.step);
-  if (verdict == SequenceTracker::Verdict::kDuplicate ||
-      verdict == SequenceTracker::Verdict::kOld) {
+  if (verdict == SequenceTracker::Verdict::kDuplicate) {
+    if (msg.needs_action && last_proposal_.step == msg.step &&
+        last_proposal_.run_id == announce_->run_id) {
+      // The sim repeats a step still waiting for its action: our proposal
+      // may have been lost, so say it again (never recomputed: same bits).
+      last_proposal_.utime = WallMicros();
+      bus_->Publish(ProposalChannel(options_.member), last_proposal_);
+      repeated_proposals_++;
+    } else {
+      ignored_++;
+    }
+    return;
+  }
+  if (verdict == SequenceTracker::Verdict::kOld) {
     ignored_++;
     return;
   }
@@ -316,6 +336,7 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
     proposal.compute_us = static_cast<int32_t>(MonotonicMicros() - start);
     proposal.utime = WallMicros();
     bus_->Publish(ProposalChannel(options_.member), proposal);
+    last_proposal_ = std::move(proposal);
   }
   // 2. Store the shared transition and train (learning episodes only).
   if (msg.has_transition && !msg.test) {
@@ -379,6 +400,8 @@ void LearnerProcess::Impl::Subscribe() {
           ignored_++;
           return;
         }
+        if (msg.utime == last_checkpoint_request_utime_) return;  // repeat
+        last_checkpoint_request_utime_ = msg.utime;
         char name[96];
         std::snprintf(name, sizeof(name), "/member_%02d.%s.ckpt",
                       options_.member, msg.tag.c_str());
@@ -437,13 +460,15 @@ int LearnerProcess::Impl::Run() {
   StopHeartbeat();
   std::fprintf(stderr,
                "[learner %d] %s: %lld transitions, %lld updates, %lld "
-               "non-finite, %lld ignored, %lld step gaps\n",
+               "non-finite, %lld ignored, %lld step gaps, %lld proposals "
+               "repeated\n",
                options_.member, outcome.c_str(),
                static_cast<long long>(agent_->stats().transitions),
                static_cast<long long>(agent_->stats().updates),
                static_cast<long long>(agent_->stats().nonfinite),
                static_cast<long long>(ignored_),
-               static_cast<long long>(steps_.gaps()));
+               static_cast<long long>(steps_.gaps()),
+               static_cast<long long>(repeated_proposals_));
   return code;
 }
 

@@ -123,6 +123,8 @@ class SimProcess::Impl {
   final_action_t action_msg_;
   int64_t bad_actions_ = 0;
   int64_t stale_actions_ = 0;
+  int64_t resent_steps_ = 0;
+  step_t last_step_msg_;  // repeated while its action is awaited
   int64_t safe_actions_ = 0;
   int64_t missing_member_steps_ = 0;
   std::vector<int64_t> active_count_;  // learning steps in the active set
@@ -299,10 +301,20 @@ void SimProcess::Impl::WaitForPeers() {
 
 bool SimProcess::Impl::WaitForAction(int64_t step, Eigen::VectorXd* action) {
   const EnvSpec& spec = env_->Spec();
+  const int64_t resend_us = static_cast<int64_t>(config_.resend_ms * 1000);
+  int64_t last_sent_us = MonotonicMicros();
   while (!action_arrived_) {
     if (StopRequested()) return false;
     Poll(kPollMs);
     if (action_arrived_) break;
+    if (MonotonicMicros() - last_sent_us >= resend_us) {
+      // The step, a proposal or the action may have been lost: say it again
+      // (the arbiter repeats a decided action, learners their proposal).
+      last_step_msg_.utime = WallMicros();
+      bus_->Publish(kStepChannel, last_step_msg_);
+      last_sent_us = MonotonicMicros();
+      resent_steps_++;
+    }
     const double silent_s = (MonotonicMicros() - arbiter_seen_us_) * 1e-6;
     if (silent_s > config_.peer_timeout_s) {
       failure_ = "arbiter lost: silent for " + FormatShort(silent_s, 3) +
@@ -388,6 +400,7 @@ bool SimProcess::Impl::PublishStep(const Eigen::VectorXd* prev_obs,
   awaited_step_ = needs_action ? step_ : -1;
   action_arrived_ = false;
   bus_->Publish(kStepChannel, msg);
+  last_step_msg_ = std::move(msg);
   const int64_t this_step = step_++;
   if (!needs_action) return true;
   return WaitForAction(this_step, action);
@@ -548,12 +561,13 @@ void SimProcess::Impl::PrintSummary() const {
   }
   std::snprintf(text, sizeof(text),
                 "[sim] safe actions %lld, member-steps missing %lld, bad "
-                "actions %lld, stale actions %lld; bus: %lld undecodable, "
-                "%lld foreign-run\n[sim] files: %s\n",
+                "actions %lld, stale actions %lld, steps resent %lld; bus: "
+                "%lld undecodable, %lld foreign-run\n[sim] files: %s\n",
                 static_cast<long long>(safe_actions_),
                 static_cast<long long>(missing_member_steps_),
                 static_cast<long long>(bad_actions_),
                 static_cast<long long>(stale_actions_),
+                static_cast<long long>(resent_steps_),
                 static_cast<long long>(bus_->counters().decode_errors.load()),
                 static_cast<long long>(bus_->counters().foreign_run.load()),
                 config_.out.c_str());
