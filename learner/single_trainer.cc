@@ -12,6 +12,7 @@
 #include "learner/checkpoint.h"
 #include "learner/ddpg_agent.h"
 #include "sim/env_factory.h"
+#include "sim/experiment_schedule.h"
 
 namespace hbf {
 namespace {
@@ -87,8 +88,13 @@ SingleTrainerResult RunSingleTrainer(const SingleTrainerOptions& options) {
   SingleTrainerResult result;
   double last_progress = 0;
   int64_t last_progress_steps = 0;
-  for (int64_t e = 0; result.learning_steps < options.steps; ++e) {
-    const bool test = e % 11 == 10;
+  // The same protocol as hbf-sim (sim/experiment_schedule.h): the budget is
+  // checked at each learning episode's start, and the test episode closing
+  // a block of 10 learning episodes always runs.
+  ExperimentSchedule schedule;
+  schedule.learning_steps = options.steps;
+  for (int64_t e = 0; schedule.StartsEpisode(e, result.learning_steps); ++e) {
+    const bool test = schedule.IsTestEpisode(e);
     env->Reset(test);
     agent.EpisodeStart();
     Eigen::VectorXd obs = env->EncodedObservation();

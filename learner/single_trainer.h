@@ -46,8 +46,10 @@ struct SingleTrainerResult {
 };
 
 /// Runs the protocol: episode e is a test episode when e % 11 == 10 (no
-/// noise, no learning), the others learn; a new episode starts while fewer
-/// than `steps` learning steps are done, so the last one completes.
+/// noise, no learning), the others learn; a learning episode starts while
+/// fewer than `steps` learning steps are done, so the last one completes,
+/// and the test episode closing a block always runs (ExperimentSchedule, as
+/// hbf-sim).
 /// Timeouts bootstrap, failures are absorbing. With out_dir set, writes
 /// results.csv (one row per test episode), episodes.csv (one row per
 /// episode), config.ini and, at the end, checkpoint.bin. Throws
