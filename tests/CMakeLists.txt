@@ -45,3 +45,10 @@ add_subdirectory(benchmark)
 add_test(NAME clang_format_check
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh"
                  "${PROJECT_SOURCE_DIR}")
+
+# lcm-spy (launch_scripts/spy.sh) under Xvfb decodes hbf's channels.
+add_test(NAME lcm_spy_under_xvfb
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/tools/run_in_netns.sh"
+                 "${CMAKE_CURRENT_SOURCE_DIR}/tools/spy_test.sh"
+                 "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
+set_tests_properties(lcm_spy_under_xvfb PROPERTIES TIMEOUT 240 LABELS "netns")

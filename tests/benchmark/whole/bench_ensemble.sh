@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Whole-ensemble benchmark (figures, not a test), inside a private network
+# namespace:
+#   1. the per-step overhead of messaging and arbitration alone: 16 pendulum
+#      members that answer at once without training (learning off);
+#   2. environment steps per second of the 16-member good pendulum group,
+#      training, after the 1000-step warm-up;
+#   3. the compute bound of one step (bench_member_updates: every member's
+#      update time measured alone x its updates per step / 2 cores) and the
+#      ratio of the measured step time to it.
+#
+#   tests/benchmark/whole/bench_ensemble.sh [--steps N] [--config FILE]
+#                                           [--build-dir DIR]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
+build="${HBF_BUILD_DIR:-$root/build}"
+steps=1500
+config="$root/configs/pendulum/good.ini"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps=$2; shift ;;
+    --config) config=$2; shift ;;
+    --build-dir) build=$2; shift ;;
+    *) echo "bench_ensemble.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ -z "${HBF_IN_NETNS:-}" ]; then
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --config "$config" --build-dir "$build"
+fi
+export HBF_BUILD_DIR=$build
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+# Seconds per step over the episodes of episodes.csv whose learning_steps
+# exceed $2 (the warm-up), learning and test steps alike.
+per_step() {
+  awk -F, -v after="$2" 'NR > 1 {
+      if ($7 > after) { if (!started) { t0 = prev; started = 1 } n += $3; t1 = $8 }
+      prev = $8 }
+    END { if (n > 0) printf "%.3f %d", 1000 * (t1 - t0) / n, n; else print "nan 0" }' "$1"
+}
+
+n=$("$build/sim/hbf-sim" --check --config "$config" | awk -F' = ' '$1 == "members" { print $2 }')
+off_args=()
+for m in $(seq 0 $((n - 1))); do off_args+=(--member.$m.learning false); done
+
+echo "== 1. messaging + arbitration, $n members answering at once (learning off)"
+"$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 --run.out "$out/overhead" \
+  --run.progress false "${off_args[@]}" > "$out/overhead.log" 2>&1
+read -r ms count < <(per_step "$out/overhead/episodes.csv" 0)
+echo "overhead: $ms ms per step over $count steps"
+
+echo "== 2. $n training members ($(basename "$config")), after the warm-up"
+"$root/launch_scripts/run_local.sh" "$config" --run.steps $((1000 + steps)) \
+  --run.out "$out/full" --run.progress false > "$out/full.log" 2>&1
+read -r full_ms full_count < <(per_step "$out/full/episodes.csv" 1000)
+echo "training: $full_ms ms per step over $full_count steps ($(awk -v m="$full_ms" 'BEGIN { printf "%.1f", 1000 / m }') steps/s)"
+
+echo "== 3. compute bound"
+"$build/tests/benchmark/whole/bench_member_updates" --config "$config" | tee "$out/bound.txt"
+bound=$(awk '/compute bound/ { print $6 }' "$out/bound.txt")
+awk -v f="$full_ms" -v b="$bound" 'BEGIN { printf "measured / bound = %.2f (target <= 1.25)\n", f / b }'
