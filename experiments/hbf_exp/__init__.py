@@ -1,0 +1,1 @@
+"""hbf experiments: grids, runs, reports (docs/experiments.md)."""
