@@ -1,0 +1,153 @@
+"""Reading hbf configurations: the effective INI of `hbf-sim --check`.
+
+`hbf-sim --check --config FILE [--section.key value ...]` validates a
+configuration and prints the effective one (docs/config.md): one
+[section] per prefix, keys with empty values left out. A member's
+hyperparameters are its [member.N] keys over the [ddpg] keys.
+"""
+
+import hashlib
+import os
+import subprocess
+
+# DdpgConfigKeys() in learner/ddpg_config.h (docs/learner.md), in that order.
+DDPG_KEYS = (
+    "actor_lr",
+    "critic_lr",
+    "gamma",
+    "reward_scale",
+    "tau",
+    "target_interval",
+    "replay_steps",
+    "batch_size",
+    "layer1",
+    "layer2",
+    "activation",
+    "memory_size",
+    "observation_steps",
+    "noise",
+    "noise_sigma",
+    "noise_theta",
+)
+# Environments whose dynamics or encoding run.grl_compat changes
+# (docs/environments.md, "The grl_compat option").
+GRL_COMPAT_ENVS = ("cart_pole", "cart_double_pole")
+
+
+def parse_ini(text):
+    """{section: {key: value}} of INI text ('#' comments, no includes)."""
+    sections = {}
+    current = None
+    for raw in text.splitlines():
+        line = raw.strip()
+        if not line or line.startswith("#") or line.startswith(";"):
+            continue
+        if line.startswith("[") and line.endswith("]"):
+            current = sections.setdefault(line[1:-1].strip(), {})
+            continue
+        if "=" not in line:
+            raise ValueError("not an INI line: %r" % raw)
+        key, value = line.split("=", 1)
+        if current is None:
+            current = sections.setdefault("", {})
+        current[key.strip()] = value.strip()
+    return sections
+
+
+def overrides_to_args(overrides):
+    """[(section.key, value)] -> ['--section.key', 'value', ...]."""
+    args = []
+    for key, value in overrides:
+        args += ["--" + key, value]
+    return args
+
+
+def effective_config(sim_binary, config_files, overrides=()):
+    """The effective configuration as {section: {key: value}}.
+
+    Raises RuntimeError with hbf-sim's message when the configuration is bad.
+    """
+    args = [sim_binary, "--check"]
+    for path in config_files:
+        args += ["--config", path]
+    args += overrides_to_args(overrides)
+    done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(
+            "hbf-sim --check failed for %s: %s"
+            % (" ".join(config_files), done.stderr.strip() or done.stdout.strip())
+        )
+    return parse_ini(done.stdout)
+
+
+def normalize(text):
+    """One spelling per value: integers as integers, other numbers as the
+    shortest text that reads back to the same double ('1e-3' -> '0.001',
+    '0.98999999999999999' -> '0.99'), names unchanged."""
+    try:
+        return str(int(text))
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        return text
+    if value.is_integer() and abs(value) < 2**53:
+        return str(int(value))
+    return repr(value)
+
+
+def member_params(config, member):
+    """Member `member`'s effective DDPG hyperparameters {key: text}."""
+    ddpg = config.get("ddpg", {})
+    own = config.get("member.%d" % member, {})
+    params = {}
+    for key in DDPG_KEYS:
+        if key in own:
+            params[key] = normalize(own[key])
+        elif key in ddpg:
+            params[key] = normalize(ddpg[key])
+        else:
+            raise RuntimeError("the effective configuration has no ddpg.%s" % key)
+    return params
+
+
+def members(config):
+    """Number of members, run.members."""
+    return int(config["run"]["members"])
+
+
+def run_value(config, key, default=""):
+    return config.get("run", {}).get(key, default)
+
+
+def is_true(text):
+    return text.strip().lower() in ("1", "true", "yes", "on")
+
+
+def params_hash(env, grl_env, params):
+    """A short stable id of one parameterization on one environment."""
+    text = "env=%s\ngrl_env=%d\n" % (env, 1 if grl_env else 0)
+    text += "".join("%s=%s\n" % (k, params[k]) for k in DDPG_KEYS)
+    return hashlib.sha1(text.encode()).hexdigest()[:10]
+
+
+def describe(params):
+    """A short human description of a parameterization, like grl-facts §4.2."""
+    return "%s/%s %s %s-%s I=%s g=%s rs=%s" % (
+        params["actor_lr"],
+        params["critic_lr"],
+        params["activation"],
+        params["layer1"],
+        params["layer2"],
+        params["target_interval"],
+        params["gamma"],
+        params["reward_scale"],
+    )
+
+
+def relpath_or_abs(path, start):
+    try:
+        return os.path.relpath(path, start)
+    except ValueError:
+        return os.path.abspath(path)
