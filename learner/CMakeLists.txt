@@ -12,6 +12,7 @@ add_library(hbf_learner STATIC
   ddpg_config.cc
   dense_layer.cc
   exploration_noise.cc
+  gemm.cc
   network.cc
   replay_memory.cc)
 target_link_libraries(hbf_learner PUBLIC hbf_common Eigen3::Eigen)

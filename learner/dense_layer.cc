@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/check.h"
+#include "learner/gemm.h"
 
 namespace hbf {
 
@@ -29,14 +30,23 @@ void DenseLayer::Forward(const Eigen::VectorXf& params,
   // Bias first, then accumulate the product: saves the zero fill that
   // `y = W x` does before its GEMM, and a second pass for the bias.
   y.colwise() = Biases(params);
-  y.noalias() += Weights(params) * x;
+  HBF_CHECK(x.rows() == inputs_ && y.rows() == units_ && y.cols() == x.cols());
+  Gemm(units_, static_cast<int>(x.cols()), inputs_, params.data() + offset_,
+       units_, /*trans_a=*/false, x.data(), static_cast<int>(x.outerStride()),
+       /*trans_b=*/false, y.data(), static_cast<int>(y.outerStride()),
+       /*accumulate=*/true);
   ApplyActivation(activation_, y);
 }
 
 void DenseLayer::ParameterGradients(const Eigen::Ref<const Eigen::MatrixXf>& x,
                                     const Eigen::Ref<const Eigen::MatrixXf>& dz,
                                     Eigen::VectorXf* grads) const {
-  Weights(grads).noalias() = dz * x.transpose();
+  HBF_CHECK(x.rows() == inputs_ && dz.rows() == units_ &&
+            dz.cols() == x.cols());
+  Gemm(units_, inputs_, static_cast<int>(x.cols()), dz.data(),
+       static_cast<int>(dz.outerStride()), /*trans_a=*/false, x.data(),
+       static_cast<int>(x.outerStride()), /*trans_b=*/true,
+       grads->data() + offset_, units_, /*accumulate=*/false);
   Biases(grads) = dz.rowwise().sum();
 }
 
@@ -44,7 +54,14 @@ void DenseLayer::InputGradients(const Eigen::VectorXf& params,
                                 const Eigen::Ref<const Eigen::MatrixXf>& dz,
                                 int first, int count,
                                 Eigen::Ref<Eigen::MatrixXf> dx) const {
-  dx.noalias() = Weights(params).middleCols(first, count).transpose() * dz;
+  HBF_CHECK(first >= 0 && count >= 0 && first + count <= inputs_);
+  HBF_CHECK(dz.rows() == units_ && dx.rows() == count &&
+            dx.cols() == dz.cols());
+  Gemm(count, static_cast<int>(dz.cols()), units_,
+       params.data() + offset_ + static_cast<long>(first) * units_, units_,
+       /*trans_a=*/true, dz.data(), static_cast<int>(dz.outerStride()),
+       /*trans_b=*/false, dx.data(), static_cast<int>(dx.outerStride()),
+       /*accumulate=*/false);
 }
 
 }  // namespace hbf

@@ -1,6 +1,7 @@
 # Tests for learner/ (see tests/CMakeLists.txt for hbf_test).
 hbf_test(activation_test SOURCES activation_test.cc LIBS hbf_learner)
 hbf_test(dense_layer_test SOURCES dense_layer_test.cc LIBS hbf_learner)
+hbf_test(gemm_test SOURCES gemm_test.cc LIBS hbf_learner)
 hbf_test(adam_test SOURCES adam_test.cc LIBS hbf_learner)
 hbf_test(ddpg_config_test SOURCES ddpg_config_test.cc LIBS hbf_learner)
 hbf_test(replay_memory_test SOURCES replay_memory_test.cc LIBS hbf_learner)
