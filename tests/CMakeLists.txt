@@ -40,6 +40,7 @@ add_subdirectory(learner)
 add_subdirectory(arbiter)
 add_subdirectory(integration)
 add_subdirectory(benchmark)
+add_subdirectory(experiments)
 
 # Every C++ file is clang-formatted (Google style, docs/style.md).
 add_test(NAME clang_format_check

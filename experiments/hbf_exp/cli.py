@@ -82,9 +82,17 @@ def pool_members(sim, config_files, overrides=()):
     return env, list(seen.values())
 
 
+def minimal(sim, include, out_path, members):
+    """Members' keys that differ from the included file's [ddpg] values."""
+    path = os.path.join(os.path.dirname(os.path.abspath(out_path)), include)
+    base = cfg.member_params(cfg.effective_config(sim, [path]), 0)
+    return [{k: v for k, v in m.items() if base.get(k) != v} for m in members]
+
+
 def cmd_pool(args):
     sim = os.path.join(os.path.abspath(args.build_dir), "sim", "hbf-sim")
     env, members = pool_members(sim, args.configs)
+    members = minimal(sim, args.include, args.out, members)
     text = grouping.group_ini(args.include, members, [
         "A pool of %d distinct %s parameterizations: every member of %s." % (
             len(members), env, ", ".join(os.path.basename(c) for c in args.configs)),
@@ -93,6 +101,19 @@ def cmd_pool(args):
         f.write(text)
     print("%s: %d members" % (args.out, len(members)))
     return 0
+
+
+def pool_include(pool, out_dir):
+    """The pool file's own include (the environment file), relative to out_dir."""
+    with open(pool) as f:
+        for line in f:
+            text = line.strip()
+            if text.startswith("["):
+                break
+            if text.startswith("include") and "=" in text:
+                target = os.path.join(os.path.dirname(os.path.abspath(pool)), text.split("=", 1)[1].strip())
+                return os.path.relpath(target, os.path.abspath(out_dir))
+    raise ValueError("%s has no include line; give --include" % pool)
 
 
 def cmd_rank(args):
@@ -120,7 +141,7 @@ def cmd_rank(args):
         summaries[index] = s
     groups = grouping.build_groups(performances)
     os.makedirs(args.out, exist_ok=True)
-    include = args.include or os.path.relpath(os.path.abspath(args.pool), os.path.abspath(args.out))
+    include = args.include or pool_include(args.pool, args.out)
     ranking = ["rank,pool_member,params,end_performance,ci95,n"]
     for r, index in enumerate(grouping.rank(performances)):
         s = summaries[index]
@@ -138,8 +159,10 @@ def cmd_rank(args):
             "Pool members (0-based, pool order): %s." % ", ".join(str(i) for i in chosen),
             "Written by hbf-exp rank (docs/experiments.md).",
         ]
-        text = grouping.group_ini(include, [members[i] for i in chosen], header)
-        with open(os.path.join(args.out, "%s.ini" % name), "w") as f:
+        out_path = os.path.join(args.out, "%s.ini" % name)
+        text = grouping.group_ini(include, minimal(sim, include, out_path, [members[i] for i in chosen]),
+                                  header)
+        with open(out_path, "w") as f:
             f.write(text)
     print("wrote %s/{ranking.csv,good.ini,mid.ini,bad.ini}" % args.out)
     return 0
@@ -198,7 +221,8 @@ def main(argv=None):
     p.add_argument("pool")
     p.add_argument("--runs", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--include", default=None, help="include line (default: the pool file)")
+    p.add_argument("--include", default=None,
+                   help="include line of the groups (default: the pool file's include)")
     p.add_argument("--window", type=int, default=stats.END_WINDOW)
     p.add_argument("--build-dir", default=default_build_dir())
     p.set_defaults(func=cmd_rank)
