@@ -103,19 +103,28 @@ def strategy_order(names):
         n for n in names if n not in gridmod.PAPER_STRATEGIES)
 
 
-def fmt(value):
-    """Returns as the paper prints them: integers for |x| >= 100, else 3 digits."""
+def decimals(value):
+    """Decimals the paper would print: none for |x| >= 100, else 3 digits."""
+    if value != value or value == 0:
+        return 0
+    if abs(value) >= 100:
+        return 0
+    return max(0, 2 - int(math.floor(math.log10(abs(value)))))
+
+
+def fmt(value, places=None):
     if value != value:
         return "n/a"
-    if abs(value) >= 100:
-        return "%d" % int(round(value))
-    return "%.3g" % value
+    places = decimals(value) if places is None else places
+    return "%.*f" % (places, value)
 
 
 def fmt_summary(s):
+    """'mean ± ci' with the ci at the mean's precision."""
+    places = decimals(s.mean)
     if s.n < 2 or s.ci != s.ci:
-        return "%s (n=1)" % fmt(s.mean)
-    return "%s ± %s" % (fmt(s.mean), fmt(s.ci))
+        return "%s (n=1)" % fmt(s.mean, places)
+    return "%s ± %s" % (fmt(s.mean, places), fmt(s.ci, places))
 
 
 class EnvReport:
@@ -276,7 +285,7 @@ def write_report(run_dirs, out_dir, window=stats.END_WINDOW, method="runs", plot
         md.append("No ensemble runs.")
     md.append("")
     if notes:
-        md += ["## Left out", ""] + ["- %s" % n for n in notes] + [""]
+        md += ["## Notes", ""] + ["- %s" % n for n in notes] + [""]
     path = os.path.join(out_dir, "report.md")
     with open(path, "w") as f:
         f.write("\n".join(md))

@@ -24,8 +24,11 @@ from . import config as cfg
 from . import grid as gridmod
 
 # Learning steps per second of one run, used for the ETA until runs of this
-# session have measured better (docs/experiments.md, "Budget").
-PRIOR_RATE = {"online": 17.0, "prelearned": 60.0, "single": 300.0}
+# session have measured better: the 16-member pendulum ensemble after its
+# warm-up and a 400-300 single learner on the 2-core development machine
+# (docs/experiments.md, "Budget"); pre-learned ensembles do not train, the
+# figure is a guess. Other environments are slower.
+PRIOR_RATE = {"online": 45.0, "prelearned": 200.0, "single": 400.0}
 
 
 def now_text():
