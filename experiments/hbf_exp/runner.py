@@ -163,7 +163,9 @@ class Runner:
         if cell.kind == "ensemble":
             lines += ["mode = %s" % cell.mode, "group = %s" % cell.group,
                       "strategy = %s" % cell.strategy,
-                      "group_config = %s" % cfg.relpath_or_abs(cell.group_config, self.root)]
+                      "group_config = %s" % (
+                          os.path.relpath(cell.group_config, self.root)
+                          if cell.group_config.startswith(self.root + os.sep) else cell.group_config)]
             if cell.member_cells:
                 lines.append("member_runs = %s" % " ".join(cell.member_cells))
         else:
