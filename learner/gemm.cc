@@ -91,6 +91,34 @@ TileFn FindTile(int vectors, int cols) {
   return row[cols - 1];
 }
 
+// In-register transpose of the 16 x 16 block whose rows are r[0..15].
+inline void Transpose16(__m512 r[kLanes]) {
+  __m512 t[kLanes];
+  for (int q = 0; q < kLanes; q += 2) {
+    t[q] = _mm512_unpacklo_ps(r[q], r[q + 1]);
+    t[q + 1] = _mm512_unpackhi_ps(r[q], r[q + 1]);
+  }
+  for (int q = 0; q < kLanes; q += 4) {
+    const __m512d a0 = _mm512_castps_pd(t[q]), a1 = _mm512_castps_pd(t[q + 1]);
+    const __m512d a2 = _mm512_castps_pd(t[q + 2]),
+                  a3 = _mm512_castps_pd(t[q + 3]);
+    r[q] = _mm512_castpd_ps(_mm512_unpacklo_pd(a0, a2));
+    r[q + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(a0, a2));
+    r[q + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(a1, a3));
+    r[q + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(a1, a3));
+  }
+  for (int h = 0; h < kLanes; h += 8) {
+    for (int q = 0; q < 4; ++q) {
+      t[h + q] = _mm512_shuffle_f32x4(r[h + q], r[h + q + 4], 0x88);
+      t[h + q + 4] = _mm512_shuffle_f32x4(r[h + q], r[h + q + 4], 0xdd);
+    }
+  }
+  for (int q = 0; q < 8; ++q) {
+    r[q] = _mm512_shuffle_f32x4(t[q], t[q + 8], 0x88);
+    r[q + 8] = _mm512_shuffle_f32x4(t[q], t[q + 8], 0xdd);
+  }
+}
+
 // Packs rows [i0, i0 + rows) x depth [p0, p0 + kc) of op(A) into panels of
 // kMr rows (the last one padded with zeros to whole vectors).
 void PackA(const float* a, int lda, bool trans, int i0, int rows, int p0,
@@ -108,12 +136,33 @@ void PackA(const float* a, int lda, bool trans, int i0, int rows, int p0,
         for (; i < width; ++i) dst[i] = 0.0f;
       }
     } else {
-      // op(A)(i, p) = a[p + i lda]: rows of op(A) are contiguous.
-      for (int i = 0; i < h; ++i) {
-        const float* src = a + (p0) + static_cast<long>(i0 + r0 + i) * lda;
+      // op(A)(i, p) = a[p + i lda]: rows of op(A) are contiguous; whole
+      // 16 x 16 blocks are transposed in registers.
+      const float* rows0 = a + p0 + static_cast<long>(i0 + r0) * lda;
+      int i = 0;
+      for (; i + kLanes <= h; i += kLanes) {
+        int p = 0;
+        for (; p + kLanes <= kc; p += kLanes) {
+          __m512 r[kLanes];
+          for (int q = 0; q < kLanes; ++q) {
+            r[q] = _mm512_loadu_ps(rows0 + static_cast<long>(i + q) * lda + p);
+          }
+          Transpose16(r);
+          for (int q = 0; q < kLanes; ++q) {
+            _mm512_store_ps(out + (p + q) * width + i, r[q]);
+          }
+        }
+        for (; p < kc; ++p) {
+          for (int q = 0; q < kLanes; ++q) {
+            out[p * width + i + q] = rows0[static_cast<long>(i + q) * lda + p];
+          }
+        }
+      }
+      for (; i < h; ++i) {
+        const float* src = rows0 + static_cast<long>(i) * lda;
         for (int p = 0; p < kc; ++p) out[p * width + i] = src[p];
       }
-      for (int i = h; i < width; ++i) {
+      for (i = h; i < width; ++i) {
         for (int p = 0; p < kc; ++p) out[p * width + i] = 0.0f;
       }
     }
