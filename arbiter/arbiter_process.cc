@@ -119,6 +119,7 @@ class ArbiterProcess::Impl {
 
   final_action_t last_action_;  // repeated when its step is repeated
   int64_t repeated_actions_ = 0;
+  int64_t last_episode_written_ = -1;
   int8_t state_ = 0;
   bool ended_ = false;
   int64_t last_status_us_ = 0;
@@ -237,6 +238,15 @@ void ArbiterProcess::Impl::OnProposal(const proposal_t& msg) {
 }
 
 void ArbiterProcess::Impl::OnStep(const step_t& msg) {
+  if (msg.observation_dim != announce_->observation_dim ||
+      msg.action_dim != k_ || msg.state_dim != announce_->state_dim ||
+      static_cast<int>(msg.observation.size()) != msg.observation_dim ||
+      static_cast<int>(msg.prev_action.size()) != k_) {
+    // Not a step of this run's sim (a forged or corrupted message): it must
+    // not move the step counter.
+    ignored_++;
+    return;
+  }
   sim_seen_us_ = MonotonicMicros();
   if (state_ == 1) state_ = 2;
   if (msg.step <= last_seen_step_) {
@@ -245,9 +255,9 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
       last_action_.utime = WallMicros();
       bus_->Publish(kActionChannel, last_action_);
       repeated_actions_++;
-    } else {
+    } else if (msg.needs_action) {
       ignored_++;  // duplicate or old step message
-    }
+    }  // an episode end is sent several times by design: not counted
     return;
   }
   last_seen_step_ = msg.step;
@@ -490,6 +500,9 @@ void ArbiterProcess::Impl::Subscribe() {
       });
   bus_->Subscribe<episode_result_t>(
       kEpisodeChannel, [this](const episode_result_t& msg, const std::string&) {
+        // Sent several times by the sim: write each episode once, in order.
+        if (msg.episode <= last_episode_written_) return;
+        last_episode_written_ = msg.episode;
         WriteEpisodeRows(msg.episode, msg.test);
       });
   bus_->Subscribe<run_end_t>(

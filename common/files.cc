@@ -84,8 +84,36 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 }
 
 CsvWriter::CsvWriter(const std::string& path,
-                     const std::vector<std::string>& header)
+                     const std::vector<std::string>& header, Mode mode)
     : path_(path), columns_(header.size()) {
+  if (mode == Mode::kAppend) {
+    std::string first;
+    for (size_t i = 0; i < header.size(); ++i) {
+      first += (i > 0 ? "," : "") + header[i];
+    }
+    first += '\n';
+    std::string old;
+    if (std::FILE* in = std::fopen(path.c_str(), "r")) {
+      char buffer[4096];
+      size_t n;
+      while ((n = std::fread(buffer, 1, sizeof(buffer), in)) > 0) {
+        old.append(buffer, n);
+      }
+      std::fclose(in);
+    }
+    if (old.compare(0, first.size(), first) == 0) {
+      // Drop a last row cut off in the middle, then append.
+      const size_t keep = old.rfind('\n') + 1;
+      if (keep < old.size() && ::truncate(path.c_str(), keep) != 0) {
+        throw std::runtime_error("cannot write '" + path + "': " + ErrnoText());
+      }
+      file_ = std::fopen(path.c_str(), "a");
+      if (file_ == nullptr) {
+        throw std::runtime_error("cannot write '" + path + "': " + ErrnoText());
+      }
+      return;
+    }
+  }
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot write '" + path + "': " + ErrnoText());

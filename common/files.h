@@ -21,8 +21,17 @@ void WriteFileAtomically(const std::string& path, const std::string& contents);
 /// loses nothing already written.
 class CsvWriter {
  public:
-  /// Creates (truncates) `path` and writes `header`. Throws on failure.
-  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  enum class Mode {
+    kTruncate,  // start a new file
+    kAppend,    // keep the rows of a file with the same header (a restarted
+                // writer); a file with another header is started anew
+  };
+
+  /// Creates (truncates) `path` and writes `header`, or in kAppend mode
+  /// keeps its rows when its first line is `header` (a last line cut off by
+  /// a crash is dropped). Throws on failure.
+  CsvWriter(const std::string& path, const std::vector<std::string>& header,
+            Mode mode = Mode::kTruncate);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;

@@ -94,6 +94,8 @@ run_id=$(value run run_id)
 url=$(value lcm url)
 n=$(value run members)
 env_name=$(value run env)
+peer_timeout=$(value run peer_timeout_s)
+timer_pid=""
 if ! has_key --run.out; then
   out="runs/$env_name-$(date +%Y%m%d-%H%M%S)-$run_id"
   sim_args+=(--run.out "$out")
@@ -179,6 +181,13 @@ while [ -z "$sim_code" ]; do
         echo "run_local.sh: $role exited with code $code (see its log); the run goes on without it" >&2
         failed_members+=("${role#learner }")
         if [ "$strict" -eq 1 ]; then group_failed=1; kill -TERM "$sim_pid" 2>/dev/null; fi ;;
+      arbiter)
+        # hbf-sim notices a lost arbiter by itself within run.peer_timeout_s
+        # and records why ("failed: arbiter lost ..."); stop it if it does not.
+        echo "run_local.sh: arbiter exited with code $code; hbf-sim ends the run within run.peer_timeout_s = $peer_timeout s" >&2
+        group_failed=1
+        ( sleep "$(awk -v t="$peer_timeout" 'BEGIN { print int(t) + 10 }')"; kill -TERM "$sim_pid" 2>/dev/null ) &
+        timer_pid=$! ;;
       *)
         echo "run_local.sh: $role exited with code $code; stopping the run" >&2
         group_failed=1
@@ -187,6 +196,19 @@ while [ -z "$sim_code" ]; do
   fi
 done
 
+[ -n "$timer_pid" ] && kill "$timer_pid" 2>/dev/null
+# hbf-sim killed (or crashed) before it could say so: the status must not
+# keep saying "running".
+case "$sim_code" in
+  0|2|3|130) ;;
+  *)
+    if [ "$(cat "$out/status" 2>/dev/null)" = running ]; then
+      how="exited with code $sim_code"
+      [ "$sim_code" -gt 128 ] && how="was killed by signal $((sim_code - 128))"
+      echo "failed: hbf-sim $how" >"$out/status.tmp" && mv "$out/status.tmp" "$out/status"
+      echo "run_local.sh: hbf-sim $how; the run failed" >&2
+    fi ;;
+esac
 # The others end on the sim's run-end message; give them time to write,
 # then stop the logger (which never ends by itself).
 others_code=0

@@ -1,5 +1,6 @@
 #include "learner/learner_process.h"
 
+#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -43,15 +44,41 @@ enum LearnerState : int8_t {
   kFinished = 3
 };
 
-bool FileExists(const std::string& path) {
-  struct stat info {};
-  return ::stat(path.c_str(), &info) == 0;
-}
-
 std::string HostName() {
   char name[256] = {};
   if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
   return name;
+}
+
+// The newest of member `member`'s own checkpoints in `dir`: the final
+// member_NN.ckpt or a requested member_NN.<tag>.ckpt, by modification time;
+// "" when there is none.
+std::string NewestOwnCheckpoint(const std::string& dir, int member) {
+  char prefix[32];
+  std::snprintf(prefix, sizeof(prefix), "member_%02d.", member);
+  const std::string p = prefix;
+  std::string best;
+  struct timespec best_time {};
+  DIR* folder = ::opendir(dir.c_str());
+  if (folder == nullptr) return best;
+  while (const dirent* entry = ::readdir(folder)) {
+    const std::string name = entry->d_name;
+    if (name.compare(0, p.size(), p) != 0 || name.size() < p.size() + 4 ||
+        name.compare(name.size() - 5, 5, ".ckpt") != 0) {
+      continue;
+    }
+    struct stat info {};
+    const std::string path = dir + "/" + name;
+    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) continue;
+    const struct timespec t = info.st_mtim;
+    if (best.empty() || t.tv_sec > best_time.tv_sec ||
+        (t.tv_sec == best_time.tv_sec && t.tv_nsec > best_time.tv_nsec)) {
+      best = path;
+      best_time = t;
+    }
+  }
+  ::closedir(folder);
+  return best;
 }
 
 bool ValidTag(const std::string& tag) {
@@ -189,12 +216,17 @@ void LearnerProcess::Impl::BuildAgent() {
                                        MemberSeed(config_, options_.member),
                                        config_.replay_seed);
   std::string source = "from scratch";
-  const std::string own = MemberCheckpointPath(config_, options_.member);
+  // --resume: the newest of its own checkpoints (the final one of an
+  // earlier run, or one written on request before the learner died).
+  const std::string own =
+      options_.resume
+          ? NewestOwnCheckpoint(config_.checkpoint_dir, options_.member)
+          : "";
   try {
     if (!member_.checkpoint.empty()) {
       LoadCheckpoint(member_.checkpoint, agent_.get());
       source = "from " + member_.checkpoint;
-    } else if (options_.resume && FileExists(own)) {
+    } else if (!own.empty()) {
       LoadCheckpoint(own, agent_.get());
       source = "from its last checkpoint " + own;
     }
@@ -211,11 +243,13 @@ void LearnerProcess::Impl::BuildAgent() {
   MakeDirectories(config_.checkpoint_dir);
   char name[32];
   std::snprintf(name, sizeof(name), "/learner_%02d.csv", options_.member);
+  // A resumed learner (restarted during its run) keeps the rows it wrote.
   episodes_csv_ = std::make_unique<CsvWriter>(
       out_ + name,
       std::vector<std::string>{"episode", "test", "steps", "updates",
                                "critic_loss", "mean_q", "update_us",
-                               "replay_size", "nonfinite", "diverged"});
+                               "replay_size", "nonfinite", "diverged"},
+      options_.resume ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate);
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
                "%s\n",
@@ -300,9 +334,9 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
       last_proposal_.utime = WallMicros();
       bus_->Publish(ProposalChannel(options_.member), last_proposal_);
       repeated_proposals_++;
-    } else {
+    } else if (msg.needs_action) {
       ignored_++;
-    }
+    }  // an episode end is sent several times by design: not counted
     return;
   }
   if (verdict == SequenceTracker::Verdict::kOld) {

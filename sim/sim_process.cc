@@ -38,6 +38,8 @@ namespace {
 
 constexpr int64_t kAnnouncePeriodUs = 1'000'000;
 constexpr int kPollMs = 20;
+// Copies sent of each unanswered message (episode end, episode result).
+constexpr int kEndRepeats = 3;
 
 enum AnnouncePhase : int8_t { kWaiting = 0, kRunning = 1, kEnding = 2 };
 
@@ -400,6 +402,12 @@ bool SimProcess::Impl::PublishStep(const Eigen::VectorXd* prev_obs,
   awaited_step_ = needs_action ? step_ : -1;
   action_arrived_ = false;
   bus_->Publish(kStepChannel, msg);
+  if (!needs_action) {
+    // An episode end is not answered, so it cannot be repeated on demand:
+    // send it again so that one lost datagram does not cost the learners
+    // the episode's last transition (receivers drop the duplicates).
+    for (int i = 1; i < kEndRepeats; ++i) bus_->Publish(kStepChannel, msg);
+  }
   last_step_msg_ = std::move(msg);
   const int64_t this_step = step_++;
   if (!needs_action) return true;
@@ -467,7 +475,7 @@ bool SimProcess::Impl::RunEpisode(int64_t episode, bool test) {
   result.learning_episodes = static_cast<int32_t>(learning_episodes_);
   result.learning_steps = learning_steps_;
   result.wall_s = wall_s;
-  bus_->Publish(kEpisodeChannel, result);
+  for (int i = 0; i < kEndRepeats; ++i) bus_->Publish(kEpisodeChannel, result);
   MaybeProgress(test);
   return true;
 }
