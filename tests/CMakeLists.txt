@@ -39,6 +39,7 @@ add_subdirectory(sim)
 add_subdirectory(learner)
 add_subdirectory(arbiter)
 add_subdirectory(integration)
+add_subdirectory(reliability)
 add_subdirectory(benchmark)
 add_subdirectory(experiments)
 

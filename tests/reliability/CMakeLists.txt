@@ -1,0 +1,18 @@
+# Reliability, distribution and security (issue 8): faults injected into real
+# runs (killed processes, packet loss, disorder, foreign traffic, bad input,
+# divergence), runs over several test hosts, each test in its own network
+# namespace. They need every process binary and the two test tools below.
+add_executable(hbf-test-lcm-probe lcm_probe.cc)
+target_link_libraries(hbf-test-lcm-probe PRIVATE hbf_common)
+add_executable(hbf-test-reorder-relay reorder_relay.cc)
+target_link_libraries(hbf-test-reorder-relay PRIVATE hbf_common)
+set(HBF_RELIABILITY_DEPS hbf-sim hbf-arbiter hbf-learner hbf-arbiter-offline
+    hbf-openloop hbf-train-single hbf-logger hbf-checkpoint hbf-test-lcm-probe
+    hbf-test-reorder-relay)
+
+foreach(test multi_host_test learner_fault_test peer_loss_test
+             packet_loss_test foreign_traffic_test bad_input_more_test)
+  hbf_test(${test} LIBS hbf_common hbf_lcmtypes NETNS TIMEOUT 240
+           LABELS reliability)
+  add_dependencies(${test} ${HBF_RELIABILITY_DEPS})
+endforeach()

@@ -1,0 +1,98 @@
+// A learner killed in the middle of a run: the run goes on without it, the
+// arbiter and the results say so, and the learner restarted with --resume
+// (from the checkpoint it wrote on request) joins the running run again.
+#include <signal.h>
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/reliability/reliability_helpers.h"
+
+namespace hbf {
+namespace {
+
+using namespace hbf::testing;  // NOLINT(build/namespaces)
+
+TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
+  const std::string dir = FreshDir("learnerfault");
+  const std::string run = dir + "/run";
+  const std::string url = "udpm://239.255.76.67:7821?ttl=0";
+  // 90 episodes of 100 steps: 60 learning (6000 steps), 30 test; long
+  // enough (several seconds) for the learner to come back.
+  constexpr int kEpisodes = 90;
+  Background script(
+      LaunchLocal() + SmallRun(4, 6000, 7821, 821) + " --run.out " + run,
+      dir + "/script.txt");
+  const auto episodes_done = [&] {
+    return static_cast<int>(ReadCsv(run + "/episodes.csv").size()) - 1;
+  };
+  ASSERT_TRUE(WaitFor([&] { return episodes_done() >= 2; }, 90))
+      << script.Output();
+
+  // A checkpoint on request, then SIGKILL: no final checkpoint is written.
+  const auto request =
+      RunCommand(Bin("common/hbf-checkpoint") + " --lcm-url '" + url +
+                 "' --run-id 821 --member 2 --tag mid");
+  ASSERT_EQ(request.exit_code, 0) << request.output;
+  const std::string mid = run + "/checkpoints/member_02.mid.ckpt";
+  ASSERT_TRUE(WaitFor([&] { return !ReadText(mid).empty(); }, 20));
+  const auto pids = FindProcesses({"hbf-learner", "--member 2", "7821"});
+  ASSERT_EQ(pids.size(), 1u);
+  ASSERT_EQ(kill(pids[0], SIGKILL), 0);
+  const int killed_at = episodes_done();
+
+  // The run goes on without member 2 for two episodes or more.
+  ASSERT_TRUE(WaitFor([&] { return episodes_done() >= killed_at + 3; }, 90))
+      << script.Output();
+  EXPECT_TRUE(Contains(script.Output(), "learner 2 exited with code 137"))
+      << script.Output();
+  Background again(Bin("learner/hbf-learner") + " --member 2 --lcm-url '" +
+                       url + "' --run-id 821 --out " + run + " --resume",
+                   dir + "/learner_02_again.txt");
+  ASSERT_EQ(script.Wait(180), 4) << script.Output();
+  EXPECT_TRUE(
+      Contains(script.Output(), "the run completed without member(s) 2"));
+  EXPECT_EQ(again.Wait(30), 0) << again.Output();
+  EXPECT_TRUE(Contains(again.Output(), "from its last checkpoint " + mid))
+      << again.Output();
+
+  EXPECT_EQ(ReadText(run + "/status"), "completed\n");
+  // The sim's summary counts the member-steps missing.
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_GT(NumberAfter(summary, "member-steps missing "), 0) << summary;
+  // arbiter.csv: member 2 missing after the kill, counted again at the end;
+  // the other members never missing.
+  const auto rows = ReadCsv(run + "/arbiter.csv");
+  ASSERT_EQ(rows.size(), 1u + kEpisodes * 4);
+  std::vector<double> missing2;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    ASSERT_EQ(rows[r].size(), 9u);
+    const double missing = std::stod(rows[r][7]);
+    if (rows[r][2] == "2") {
+      missing2.push_back(missing);
+    } else {
+      EXPECT_EQ(missing, 0) << "row " << r;
+    }
+  }
+  ASSERT_EQ(missing2.size(), static_cast<size_t>(kEpisodes));
+  double during = 0;
+  for (int e = killed_at - 1; e <= killed_at + 1; ++e) {
+    during += missing2[static_cast<size_t>(e)];
+  }
+  EXPECT_GT(during, 0);
+  for (int e = kEpisodes - 5; e < kEpisodes; ++e) {
+    EXPECT_EQ(missing2[static_cast<size_t>(e)], 0) << "episode " << e;
+  }
+  // learner_02.csv kept the rows of before the kill and has rows after.
+  const auto learner = ReadCsv(run + "/learner_02.csv");
+  ExpectWellFormedCsv(run + "/learner_02.csv");
+  const auto episodes = Column(learner, "episode");
+  ASSERT_GE(episodes.size(), 4u);
+  EXPECT_EQ(episodes.front(), 0);
+  EXPECT_EQ(episodes.back(), kEpisodes - 1);
+  EXPECT_FALSE(ReadText(run + "/checkpoints/member_02.ckpt").empty());
+}
+
+}  // namespace
+}  // namespace hbf

@@ -1,0 +1,122 @@
+// Runs over several test hosts (network namespaces joined by a bridge, LCM
+// ttl=1) equal the single-host run; ttl=0 keeps traffic on its host.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/reliability/reliability_helpers.h"
+
+namespace hbf {
+namespace {
+
+using namespace hbf::testing;  // NOLINT(build/namespaces)
+
+constexpr const char* kGroup = "udpm://239.255.76.67:";
+
+TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
+  const std::string dir = FreshDir("multihost");
+  const std::string flags = " --run.seed 3 --run.start_timeout_s 120";
+  // The reference: everything in this test's own namespace (ttl=0).
+  const auto single = RunCommand(LaunchLocal() + SmallRun(16, 400, 7811, 811) +
+                                 flags + " --run.out " + dir + "/single");
+  ASSERT_EQ(single.exit_code, 0) << single.output;
+
+  // Host 1: sim, arbiter, members 0-5; hosts 2 and 3: members 6-10, 11-15.
+  TestHosts hosts(3, 11);
+  ASSERT_TRUE(hosts.ok());
+  const std::string url = std::string(kGroup) + "7812?ttl=1";
+  Background h2(hosts.In(2,
+                         "launch_scripts/run_members.sh --members 6-10 "
+                         "--lcm-url '" +
+                             url + "' --run-id 812 --out " + dir + "/h2"),
+                dir + "/h2.txt");
+  Background h3(hosts.In(3,
+                         "launch_scripts/run_members.sh --members 11-15 "
+                         "--lcm-url '" +
+                             url + "' --run-id 812 --out " + dir + "/h3"),
+                dir + "/h3.txt");
+  const auto multi = RunCommand(
+      hosts.In(1, LaunchLocal() + SmallRun(16, 400, 7812, 812) + flags +
+                      " --ttl 1 --members 0-5 --run.out " + dir + "/multi"));
+  ASSERT_EQ(multi.exit_code, 0) << multi.output;
+  EXPECT_EQ(h2.Wait(60), 0) << h2.Output();
+  EXPECT_EQ(h3.Wait(60), 0) << h3.Output();
+
+  EXPECT_EQ(ReadText(dir + "/multi/status"), "completed\n");
+  // Every member answered every step: the same run, bit for bit.
+  EXPECT_EQ(
+      SummaryValue(dir + "/multi/arbiter_summary.txt", "member_steps_missing"),
+      0);
+  EXPECT_EQ(Column(ReadCsv(dir + "/multi/results.csv"), "test_return"),
+            Column(ReadCsv(dir + "/single/results.csv"), "test_return"));
+  EXPECT_EQ(Column(ReadCsv(dir + "/multi/episodes.csv"), "return"),
+            Column(ReadCsv(dir + "/single/episodes.csv"), "return"));
+  const std::string actions = ReadText(dir + "/single/actions.csv");
+  EXPECT_GT(actions.size(), 600u * 4);
+  EXPECT_EQ(ReadText(dir + "/multi/actions.csv"), actions);
+  // The remote members wrote their files on their own hosts' folders.
+  EXPECT_GT(ReadCsv(dir + "/h2/learner_08.csv").size(), 1u);
+  EXPECT_FALSE(ReadText(dir + "/h3/checkpoints/member_15.ckpt").empty());
+}
+
+// Listens in hosts 1 and 2 while hbf-sim in host 1 announces a run (it
+// waits 2 s for an arbiter that never comes, then fails).
+void CountAnnouncements(const TestHosts& hosts, const std::string& url,
+                        const std::string& dir, long* local, long* remote) {
+  RunCommand("mkdir -p " + dir);
+  const std::string probe =
+      Bin("tests/reliability/hbf-test-lcm-probe") + " '" + url + "' 5 HBF_RUN";
+  Background in_h1(hosts.In(1, probe), dir + "/h1.txt");
+  Background in_h2(hosts.In(2, probe), dir + "/h2.txt");
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return Contains(in_h1.Output(), "listening") &&
+               Contains(in_h2.Output(), "listening");
+      },
+      10));
+  const auto sim =
+      RunCommand(hosts.In(1, Bin("sim/hbf-sim") +
+                                 " --config configs/pendulum/pendulum.ini "
+                                 "--run.members 1 --run.start_timeout_s 2 "
+                                 "--run.progress false --lcm.url '" +
+                                 url + "' --run.out " + dir + "/run"));
+  EXPECT_EQ(sim.exit_code, 1) << sim.output;
+  EXPECT_TRUE(Contains(sim.output, "no arbiter joined")) << sim.output;
+  ASSERT_EQ(in_h1.Wait(20), 0);
+  ASSERT_EQ(in_h2.Wait(20), 0);
+  *local = NumberAfter(in_h1.Output(), "received ");
+  *remote = NumberAfter(in_h2.Output(), "received ");
+}
+
+TEST(MultiHostTest, TtlZeroStaysOnTheHostTtlOneReachesTheOthers) {
+  const std::string dir = FreshDir("ttl");
+  TestHosts hosts(2, 12);
+  ASSERT_TRUE(hosts.ok());
+  long local = -1, remote = -1;
+  // The default: ttl=0 (the launch scripts' default too).
+  CountAnnouncements(hosts, std::string(kGroup) + "7813?ttl=0", dir + "/ttl0",
+                     &local, &remote);
+  EXPECT_GE(local, 2);   // the announcements were sent, and heard at home
+  EXPECT_EQ(remote, 0);  // but not on the other host
+  CountAnnouncements(hosts, std::string(kGroup) + "7814?ttl=1", dir + "/ttl1",
+                     &local, &remote);
+  EXPECT_GE(local, 2);
+  EXPECT_GE(remote, 2);
+  // Nothing crosses between ports: a probe on another port hears nothing.
+  Background other(hosts.In(2, Bin("tests/reliability/hbf-test-lcm-probe") +
+                                   " '" + kGroup + "7816?ttl=1' 4 '.*'"),
+                   dir + "/other.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return Contains(other.Output(), "listening"); }, 10));
+  RunCommand(hosts.In(1, Bin("sim/hbf-sim") +
+                             " --config configs/pendulum/pendulum.ini "
+                             "--run.members 1 --run.start_timeout_s 2 "
+                             "--run.progress false --lcm.url '" +
+                             kGroup + "7815?ttl=1' --run.out " + dir +
+                             "/other_run"));
+  ASSERT_EQ(other.Wait(20), 0);
+  EXPECT_EQ(NumberAfter(other.Output(), "received "), 0);
+}
+
+}  // namespace
+}  // namespace hbf
