@@ -17,6 +17,7 @@ folder:
 import csv
 import math
 import os
+import sys
 
 from . import config as cfg
 from . import grid as gridmod
@@ -321,8 +322,11 @@ def write_report(run_dirs, out_dir, window=stats.END_WINDOW, method="runs", plot
 
 def write_curves(reports, out_dir):
     """One PNG per (env, mode, group): a line per strategy (and the best single)."""
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError:
+        raise RuntimeError("%s has no matplotlib: install python3-matplotlib and use Debian's "
+                           "python3, or give --no-plots" % sys.executable)
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
