@@ -3,7 +3,28 @@
 #   MuJoCo 2.2.2 (libmujoco-dev), Boost.Program_options, GoogleTest, Java.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(mujoco 2.2 REQUIRED)
+
+# MuJoCo 2.2.2: found directly. Debian's mujocoConfig.cmake requires the
+# OpenGL development packages (hbf renders nothing) and names a missing
+# include folder (/usr/include/libqhull_r/).
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(NOT MUJOCO_INCLUDE_DIR OR NOT MUJOCO_LIBRARY)
+  message(FATAL_ERROR "MuJoCo not found (headers: ${MUJOCO_INCLUDE_DIR}, "
+    "library: ${MUJOCO_LIBRARY}). Install libmujoco-dev, or run "
+    "launch_scripts/setup.sh.")
+endif()
+file(STRINGS "${MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h" _mj_version_line
+     REGEX "#define mjVERSION_HEADER")
+string(REGEX MATCH "[0-9]+" MUJOCO_VERSION_HEADER "${_mj_version_line}")
+if(NOT MUJOCO_VERSION_HEADER EQUAL 222)
+  message(WARNING "hbf is written and tested for MuJoCo 2.2.2; found header "
+    "version ${MUJOCO_VERSION_HEADER}")
+endif()
+add_library(mujoco::mujoco UNKNOWN IMPORTED)
+set_target_properties(mujoco::mujoco PROPERTIES
+  IMPORTED_LOCATION "${MUJOCO_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${MUJOCO_INCLUDE_DIR}")
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Threads REQUIRED)
 

@@ -1,19 +1,5 @@
 # sim/: the environments (see docs/environments.md) and the open-loop driver.
 
-# Debian's MuJoCo 2.2.2 package names /usr/include/libqhull_r/ among its
-# include directories, which exists only with libqhull-dev; CMake refuses a
-# missing one. MuJoCo's public headers do not need it, so drop missing paths.
-get_target_property(_mujoco_includes mujoco::mujoco
-                    INTERFACE_INCLUDE_DIRECTORIES)
-set(_mujoco_existing_includes)
-foreach(_dir IN LISTS _mujoco_includes)
-  if(EXISTS "${_dir}")
-    list(APPEND _mujoco_existing_includes "${_dir}")
-  endif()
-endforeach()
-set_target_properties(mujoco::mujoco PROPERTIES
-  INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
-
 # The half-cheetah model travels with the binaries: configure copies it into
 # the build tree, and its folder is compiled in as the default location
 # (EnvOptions::half_cheetah_model and $HBF_MODEL_DIR override it).
