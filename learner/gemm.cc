@@ -119,12 +119,19 @@ inline void Transpose16(__m512 r[kLanes]) {
   }
 }
 
+// Height of the next row panel when `rows` remain: whole 48-row tiles, but
+// a remainder of up to 16 rows is merged with the tile before it into two
+// 32-row tiles (16 accumulators each rather than a lone 8-accumulator one).
+inline int PanelRows(int rows) {
+  return rows > kMr + kLanes ? kMr : rows > kMr ? 2 * kLanes : rows;
+}
+
 // Packs rows [i0, i0 + rows) x depth [p0, p0 + kc) of op(A) into panels of
 // kMr rows (the last one padded with zeros to whole vectors).
 void PackA(const float* a, int lda, bool trans, int i0, int rows, int p0,
            int kc, float* out) {
-  for (int r0 = 0; r0 < rows; r0 += kMr) {
-    const int h = std::min(kMr, rows - r0);
+  for (int r0 = 0; r0 < rows;) {
+    const int h = PanelRows(rows - r0);
     const int width = (h + kLanes - 1) / kLanes * kLanes;
     if (!trans) {
       // op(A)(i, p) = a[i + p lda]: columns are contiguous.
@@ -167,6 +174,7 @@ void PackA(const float* a, int lda, bool trans, int i0, int rows, int p0,
       }
     }
     out += static_cast<long>(width) * kc;
+    r0 += h;
   }
 }
 
@@ -204,8 +212,13 @@ void NativeGemm(int m, int n, int k, const float* a, int lda, bool trans_a,
     for (int j0 = 0; j0 < n; j0 += kNc) {
       const int nc = std::min(kNc, n - j0);
       PackB(b, ldb, trans_b, j0, nc, p0, kc, packed_b);
-      for (int i0 = 0; i0 < m; i0 += kMc) {
-        const int mc = std::min(kMc, m - i0);
+      // Transposed A is packed in blocks of at most kMc rows, split evenly
+      // (whole vectors); A read in place needs no blocks.
+      const int blocks = trans_a ? (m + kMc - 1) / kMc : 1;
+      const int block_rows =
+          ((m + blocks - 1) / blocks + kLanes - 1) / kLanes * kLanes;
+      for (int i0 = 0; i0 < m; i0 += block_rows) {
+        const int mc = std::min(block_rows, m - i0);
         // A not transposed is read in place (48 contiguous rows per depth
         // step); transposed, it is packed.
         if (trans_a) PackA(a, lda, trans_a, i0, mc, p0, kc, packed_a);
@@ -215,8 +228,8 @@ void NativeGemm(int m, int n, int k, const float* a, int lda, bool trans_a,
           const int w = std::min(kNr, nc - c0);
           const float* ap = packed_a;
           const float* a_direct = a + i0 + static_cast<long>(p0) * lda;
-          for (int r0 = 0; r0 < mc; r0 += kMr) {
-            const int h = std::min(kMr, mc - r0);
+          for (int r0 = 0; r0 < mc;) {
+            const int h = PanelRows(mc - r0);
             const int vectors = (h + kLanes - 1) / kLanes;
             const int tail = h - (vectors - 1) * kLanes;
             const __mmask16 last = static_cast<__mmask16>((1u << tail) - 1u);
@@ -226,6 +239,7 @@ void NativeGemm(int m, int n, int k, const float* a, int lda, bool trans_a,
                 c + (i0 + r0) + static_cast<long>(j0 + c0) * ldc, ldc, last,
                 acc);
             ap += static_cast<long>(vectors) * kLanes * kc;
+            r0 += h;
           }
           bp += static_cast<long>(w) * kc;
         }
