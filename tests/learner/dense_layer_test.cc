@@ -91,5 +91,56 @@ TEST(DenseLayerTest, GlorotInit) {
   EXPECT_EQ(layer.Biases(params).squaredNorm(), 0);
 }
 
+// Layers wide enough for the AVX-512 kernel (learner/gemm.h), with the
+// output written into the top rows of a taller buffer as Network does:
+// forward, parameter and partial input gradients against double
+// references computed independently of Gemm.
+TEST(DenseLayerTest, WideLayerMatchesReference) {
+  const int inputs = 45, units = 70, batch = 19;
+  const DenseLayer layer(inputs, units, Activation::kRelu, /*offset=*/5);
+  Rng rng(3);
+  Eigen::VectorXf params(5 + layer.parameter_count());
+  for (int i = 0; i < params.size(); ++i) {
+    params[i] = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  Eigen::MatrixXf x(inputs + 2, batch);  // 2 extra rows below, unused
+  for (int i = 0; i < x.size(); ++i) x(i) = float(rng.Uniform(-1, 1));
+  const auto x_top = x.topRows(inputs);
+  Eigen::MatrixXf out = Eigen::MatrixXf::Constant(units + 3, batch, 7.0f);
+  layer.Forward(params, x_top, out.topRows(units));
+  const Eigen::MatrixXd w = layer.Weights(params).cast<double>();
+  const Eigen::VectorXd b = layer.Biases(params).cast<double>();
+  Eigen::MatrixXd z = w * x_top.cast<double>();
+  z.colwise() += b;
+  const Eigen::MatrixXd y = z.cwiseMax(0.0);
+  EXPECT_LT((out.topRows(units).cast<double>() - y).cwiseAbs().maxCoeff(),
+            1e-5);
+  EXPECT_TRUE((out.bottomRows(3).array() == 7.0f).all());
+
+  Eigen::MatrixXf dz(units, batch);
+  for (int i = 0; i < dz.size(); ++i) dz(i) = float(rng.Uniform(-1, 1));
+  Eigen::VectorXf grads = Eigen::VectorXf::Zero(params.size());
+  layer.ParameterGradients(x_top, dz, &grads);
+  const Eigen::MatrixXd dw =
+      dz.cast<double>() * x_top.cast<double>().transpose();
+  EXPECT_LT((layer.Weights(grads).cast<double>() - dw).cwiseAbs().maxCoeff(),
+            1e-5);
+  EXPECT_LT(
+      (layer.Biases(grads).cast<double>() - dz.cast<double>().rowwise().sum())
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-5);
+
+  Eigen::MatrixXf dx = Eigen::MatrixXf::Constant(inputs + 1, batch, 7.0f);
+  layer.InputGradients(params, dz, 4, 30, dx.middleRows(1, 30));
+  const Eigen::MatrixXd dx_ref =
+      w.middleCols(4, 30).transpose() * dz.cast<double>();
+  EXPECT_LT(
+      (dx.middleRows(1, 30).cast<double>() - dx_ref).cwiseAbs().maxCoeff(),
+      1e-5);
+  EXPECT_TRUE((dx.row(0).array() == 7.0f).all());
+  EXPECT_TRUE((dx.bottomRows(inputs - 30).array() == 7.0f).all());
+}
+
 }  // namespace
 }  // namespace hbf
