@@ -70,6 +70,7 @@ class ArbiterProcess::Impl {
   void Subscribe();
   void OnProposal(const proposal_t& msg);
   void OnStep(const step_t& msg);
+  void SettleWaited();
   bool ReadyToDecide() const;
   void Decide();
   void PublishStatus(bool force);
@@ -96,6 +97,7 @@ class ArbiterProcess::Impl {
   bool pending_test_ = false;
   int64_t pending_since_us_ = 0;
   std::vector<bool> waited_;  // members waited for at this step
+  bool waited_settled_ = false;
   int64_t last_seen_step_ = -1;
   int64_t last_decided_step_ = -1;
   std::map<int64_t, StepProposals> proposals_;
@@ -271,6 +273,13 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
   pending_step_ = msg.step;
   pending_test_ = msg.test;
   pending_since_us_ = MonotonicMicros();
+  // Who is waited for is settled once the messages queued behind this one
+  // are handled (SettleWaited): if this process was descheduled for a
+  // while, heartbeats still in its queue must not make members look dead.
+  waited_settled_ = false;
+}
+
+void ArbiterProcess::Impl::SettleWaited() {
   const int64_t now = MonotonicMicros();
   const int64_t heartbeat_us =
       static_cast<int64_t>(config_.heartbeat_timeout_ms * 1000);
@@ -278,10 +287,11 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
     waited_[m] = now - last_heard_us_[m] <= heartbeat_us &&
                  consecutive_missed_[m] < config_.silent_steps;
   }
+  waited_settled_ = true;
 }
 
 bool ArbiterProcess::Impl::ReadyToDecide() const {
-  if (!pending_) return false;
+  if (!pending_ || !waited_settled_) return false;
   const int64_t now = MonotonicMicros();
   if (now - pending_since_us_ >=
       static_cast<int64_t>(config_.deadline_ms * 1000)) {
@@ -531,6 +541,7 @@ int ArbiterProcess::Impl::Run() {
     bus_->HandleTimeout(kPollMs);
     while (bus_->HandleTimeout(0) > 0) {
     }
+    if (pending_ && !waited_settled_) SettleWaited();
     if (ReadyToDecide()) Decide();
     PublishStatus(false);
     const double sim_silent_s = (MonotonicMicros() - sim_seen_us_) * 1e-6;

@@ -161,6 +161,10 @@ RunConfig ResolveRunConfig(Settings* settings) {
       throw ConfigError("ddpg." + std::string(e.what()));
     }
   }
+  // Each problem message starts with the key, so the section prefix names
+  // the configuration key exactly.
+  const std::vector<std::string> base_problems = Validate(base);
+  if (!base_problems.empty()) throw ConfigError("ddpg." + base_problems[0]);
   for (int m = 0; m < kMaxMembers; ++m) {
     MemberConfig member;
     member.ddpg = base;
@@ -190,7 +194,7 @@ RunConfig ResolveRunConfig(Settings* settings) {
     if (m >= n) continue;
     const std::vector<std::string> problems = Validate(member.ddpg);
     if (!problems.empty()) {
-      throw ConfigError("member " + std::to_string(m) + ": " + problems[0]);
+      throw ConfigError("member." + std::to_string(m) + "." + problems[0]);
     }
     c.members.push_back(member);
   }

@@ -119,6 +119,7 @@ class SimProcess::Impl {
   // What the peers said.
   std::set<int> ready_members_;
   bool arbiter_ready_ = false;
+  std::vector<int8_t> arbiter_live_;  // the arbiter's view of the members
   int64_t arbiter_seen_us_ = 0;
   int64_t awaited_step_ = -1;
   bool action_arrived_ = false;
@@ -206,8 +207,9 @@ void SimProcess::Impl::Subscribe() {
                            });
   bus_->Subscribe<arbiter_status_t>(
       kArbiterStatusChannel,
-      [this](const arbiter_status_t&, const std::string&) {
+      [this](const arbiter_status_t& msg, const std::string&) {
         arbiter_seen_us_ = MonotonicMicros();
+        arbiter_live_ = msg.live;
       });
   bus_->Subscribe<final_action_t>(
       kActionChannel, [this](const final_action_t& msg, const std::string&) {
@@ -274,8 +276,14 @@ void SimProcess::Impl::WaitForPeers() {
   MaybeAnnounce(true);
   while (!StopRequested()) {
     Poll(100);
-    const bool all =
-        arbiter_ready_ && static_cast<int>(ready_members_.size()) == n;
+    // Start when every member is ready and the arbiter hears every one of
+    // them (it would not wait for a member it has not heard yet, and the
+    // first steps would then differ from run to run).
+    bool all = arbiter_ready_ && static_cast<int>(ready_members_.size()) == n &&
+               static_cast<int>(arbiter_live_.size()) == n;
+    for (size_t m = 0; all && m < arbiter_live_.size(); ++m) {
+      all = arbiter_live_[m] != 0;
+    }
     if (all) break;
     if (MonotonicMicros() >= deadline) {
       if (!arbiter_ready_) {

@@ -27,7 +27,7 @@ TEST(BadInputMoreTest, ConfigurationKeysAndRanges) {
              "/section.ini");
   ExpectBadInput(sim + " --config " + dir + "/section.ini", "colour.red");
   ExpectBadInput(sim + " --member.2.colour red", "member.2.colour");
-  ExpectBadInput(sim + " --ddpg.tau 0", "tau = 0");
+  ExpectBadInput(sim + " --ddpg.tau 0", "ddpg.tau = 0");
   ExpectBadInput(sim + " --ddpg.actor_lr 10", "actor_lr = 10");
   ExpectBadInput(sim + " --ddpg.batch_size 0", "batch_size = 0");
   ExpectBadInput(sim + " --run.members 65", "run.members");
