@@ -17,6 +17,7 @@
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/run_config.h"
+#include "common/run_watcher.h"
 #include "common/signals.h"
 #include "hbf/arbiter_status_t.hpp"
 #include "hbf/episode_result_t.hpp"
@@ -37,12 +38,6 @@ constexpr int64_t kReadyPeriodUs = 1'000'000;
 // Proposals are kept for steps up to this far past the last step seen, so
 // that a proposal overtaking its step message is not lost.
 constexpr int64_t kLookaheadSteps = 2;
-
-std::string HostName() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
-  return name;
-}
 
 // The proposals received for one step.
 struct StepProposals {
@@ -80,6 +75,7 @@ class ArbiterProcess::Impl {
 
   ArbiterOptions options_;
   std::unique_ptr<LcmBus> bus_;
+  std::unique_ptr<RunWatcher> watcher_;
   std::optional<run_announce_t> announce_;
   RunConfig config_;
   std::unique_ptr<Strategy> strategy_;
@@ -89,7 +85,6 @@ class ArbiterProcess::Impl {
   // Liveness of the members and of the sim.
   std::vector<int64_t> last_heard_us_;
   std::vector<int> consecutive_missed_;
-  int64_t sim_seen_us_ = 0;
 
   // The step being decided.
   bool pending_ = false;
@@ -138,30 +133,9 @@ ArbiterProcess::~ArbiterProcess() = default;
 int ArbiterProcess::Run() { return impl_->Run(); }
 
 void ArbiterProcess::Impl::JoinRun() {
-  bus_->Subscribe<run_announce_t>(
-      kRunChannel,
-      [this](const run_announce_t& msg, const std::string&) {
-        if (options_.run_id != 0 && msg.run_id != options_.run_id) return;
-        if (announce_ && msg.run_id != announce_->run_id) return;
-        if (!announce_) announce_ = msg;
-        sim_seen_us_ = MonotonicMicros();
-      },
-      /*filter_run=*/false);
-  std::fprintf(stderr, "[arbiter] waiting for a run on %s\n",
-               bus_->url().c_str());
-  const int64_t deadline =
-      options_.join_timeout_s > 0
-          ? MonotonicMicros() +
-                static_cast<int64_t>(options_.join_timeout_s * 1e6)
-          : INT64_MAX;
-  while (!announce_ && !StopRequested()) {
-    bus_->HandleTimeout(100);
-    if (MonotonicMicros() > deadline) {
-      throw std::runtime_error("no run announced within " +
-                               FormatShort(options_.join_timeout_s) + " s");
-    }
-  }
-  if (!announce_) return;
+  watcher_ = std::make_unique<RunWatcher>(bus_.get(), options_.run_id);
+  if (!watcher_->WaitForRun(options_.join_timeout_s, "arbiter")) return;
+  announce_ = watcher_->announce();
   config_ = ParseEffectiveConfig(announce_->config_text);
   n_ = announce_->num_members;
   k_ = announce_->action_dim;
@@ -249,7 +223,7 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
     ignored_++;
     return;
   }
-  sim_seen_us_ = MonotonicMicros();
+  watcher_->Heard();
   if (state_ == 1) state_ = 2;
   if (msg.step <= last_seen_step_) {
     if (msg.step == last_decided_step_ && msg.needs_action) {
@@ -446,14 +420,7 @@ void ArbiterProcess::Impl::PublishStatus(bool force) {
   if (state_ == 1 && now - last_ready_us_ >= kReadyPeriodUs) {
     // Repeated until the run starts: a lost ready must not stall the start.
     last_ready_us_ = now;
-    ready_t ready;
-    ready.utime = WallMicros();
-    ready.run_id = announce_->run_id;
-    ready.role = 2;
-    ready.member = -1;
-    ready.pid = static_cast<int32_t>(::getpid());
-    ready.host = HostName();
-    bus_->Publish(kReadyChannel, ready);
+    bus_->Publish(kReadyChannel, MakeReady(announce_->run_id, 2, -1));
   }
 }
 
@@ -528,7 +495,7 @@ int ArbiterProcess::Impl::Run() {
   JoinRun();
   if (!announce_) return kExitStopped;
   Subscribe();
-  sim_seen_us_ = MonotonicMicros();
+  watcher_->Heard();
   PublishStatus(true);
   std::string outcome = "completed";
   int code = kExitOk;
@@ -544,7 +511,8 @@ int ArbiterProcess::Impl::Run() {
     if (pending_ && !waited_settled_) SettleWaited();
     if (ReadyToDecide()) Decide();
     PublishStatus(false);
-    const double sim_silent_s = (MonotonicMicros() - sim_seen_us_) * 1e-6;
+    const double sim_silent_s =
+        (MonotonicMicros() - watcher_->last_heard_us()) * 1e-6;
     if (sim_silent_s > config_.peer_timeout_s) {
       outcome = "sim lost: silent for " + FormatShort(sim_silent_s, 3) + " s";
       code = kExitFailure;

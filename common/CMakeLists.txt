@@ -20,9 +20,9 @@ target_link_libraries(hbf_common PUBLIC Eigen3::Eigen lcm::lcm
 
 # The run configuration ties the components' settings together; it links
 # the component libraries, so it is a library of its own.
-add_library(hbf_run_config STATIC run_config.cc)
+add_library(hbf_run_config STATIC run_config.cc run_watcher.cc)
 target_link_libraries(hbf_run_config PUBLIC hbf_common hbf_learner hbf_arbiter
-                      hbf_envs)
+                      hbf_envs hbf_lcmtypes)
 
 # hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
 add_executable(hbf-logger logger_main.cc)

@@ -170,8 +170,11 @@ std::vector<std::string> Validate(const DdpgConfig& c) {
                        std::to_string(lo) + ".." + std::to_string(hi) + ")");
     }
   };
-  real("actor_lr", c.actor_lr, 0, true, 1, "0 < actor_lr <= 1");
-  real("critic_lr", c.critic_lr, 0, true, 1, "0 < critic_lr <= 1");
+  // Learning rates above 1 only diverge, but they are accepted (up to 100):
+  // a diverging member is what the ensemble must survive (it is excluded
+  // and reported), and testing that needs one.
+  real("actor_lr", c.actor_lr, 0, true, 100, "0 < actor_lr <= 100");
+  real("critic_lr", c.critic_lr, 0, true, 100, "0 < critic_lr <= 100");
   real("gamma", c.gamma, 0, false, 1, "0 <= gamma <= 1");
   real("reward_scale", c.reward_scale, 0, true, 1e6, "0 < reward_scale <= 1e6");
   real("tau", c.tau, 0, true, 1, "0 < tau <= 1");

@@ -20,6 +20,7 @@
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/run_config.h"
+#include "common/run_watcher.h"
 #include "common/signals.h"
 #include "hbf/checkpoint_request_t.hpp"
 #include "hbf/learner_status_t.hpp"
@@ -43,12 +44,6 @@ enum LearnerState : int8_t {
   kRunning = 2,
   kFinished = 3
 };
-
-std::string HostName() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
-  return name;
-}
 
 // The newest of member `member`'s own checkpoints in `dir`: the final
 // member_NN.ckpt or a requested member_NN.<tag>.ckpt, by modification time;
@@ -113,6 +108,7 @@ class LearnerProcess::Impl {
 
   LearnerOptions options_;
   std::unique_ptr<LcmBus> bus_;
+  std::unique_ptr<RunWatcher> watcher_;
   std::optional<run_announce_t> announce_;
   RunConfig config_;
   MemberConfig member_;
@@ -125,7 +121,6 @@ class LearnerProcess::Impl {
   SequenceTracker steps_;
   int64_t ignored_ = 0;
   bool wrong_dims_reported_ = false;
-  int64_t sim_seen_us_ = 0;
   int64_t idle_since_us_ = 0;  // when the learner last finished working
   bool ended_ = false;
   int64_t episode_updates_start_ = 0;
@@ -154,30 +149,12 @@ LearnerProcess::~LearnerProcess() = default;
 int LearnerProcess::Run() { return impl_->Run(); }
 
 void LearnerProcess::Impl::JoinRun() {
-  bus_->Subscribe<run_announce_t>(
-      kRunChannel,
-      [this](const run_announce_t& msg, const std::string&) {
-        if (options_.run_id != 0 && msg.run_id != options_.run_id) return;
-        if (announce_ && msg.run_id != announce_->run_id) return;
-        if (!announce_) announce_ = msg;
-        sim_seen_us_ = MonotonicMicros();
-      },
-      /*filter_run=*/false);
-  std::fprintf(stderr, "[learner %d] waiting for a run on %s\n",
-               options_.member, bus_->url().c_str());
-  const int64_t deadline =
-      options_.join_timeout_s > 0
-          ? MonotonicMicros() +
-                static_cast<int64_t>(options_.join_timeout_s * 1e6)
-          : INT64_MAX;
-  while (!announce_ && !StopRequested()) {
-    bus_->HandleTimeout(100);
-    if (MonotonicMicros() > deadline) {
-      throw std::runtime_error("no run announced within " +
-                               FormatShort(options_.join_timeout_s) + " s");
-    }
+  watcher_ = std::make_unique<RunWatcher>(bus_.get(), options_.run_id);
+  if (!watcher_->WaitForRun(options_.join_timeout_s,
+                            "learner " + std::to_string(options_.member))) {
+    return;
   }
-  if (!announce_) return;
+  announce_ = watcher_->announce();
   config_ = ParseEffectiveConfig(announce_->config_text);
   if (options_.member >= config_.num_members()) {
     throw std::invalid_argument(
@@ -248,7 +225,8 @@ void LearnerProcess::Impl::BuildAgent() {
       out_ + name,
       std::vector<std::string>{"episode", "test", "steps", "updates",
                                "critic_loss", "mean_q", "update_us",
-                               "replay_size", "nonfinite", "diverged"},
+                               "replay_size", "nonfinite", "nonfinite_actions",
+                               "diverged"},
       options_.resume ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate);
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
@@ -273,7 +251,7 @@ void LearnerProcess::Impl::UpdateSnapshot() {
   snapshot_.update_us = stats.window_updates > 0
                             ? 1e6 * stats.window_update_s / stats.window_updates
                             : 0.0;
-  snapshot_.nonfinite = stats.nonfinite;
+  snapshot_.nonfinite = stats.nonfinite + stats.nonfinite_actions;
   snapshot_.ignored = ignored_;
 }
 
@@ -309,7 +287,7 @@ void LearnerProcess::Impl::StopHeartbeat() {
 }
 
 void LearnerProcess::Impl::OnStep(const step_t& msg) {
-  sim_seen_us_ = MonotonicMicros();
+  watcher_->Heard();
   if (msg.observation_dim != obs_dim_ || msg.action_dim != action_dim_ ||
       static_cast<int>(msg.observation.size()) != obs_dim_ ||
       static_cast<int>(msg.prev_observation.size()) != obs_dim_ ||
@@ -356,7 +334,13 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
   // 1. The proposal for the new observation, before any training on the
   //    previous transition (the original order).
   if (msg.needs_action) {
+    const int64_t nonfinite_before = agent_->stats().nonfinite_actions;
     const Eigen::VectorXd action = agent_->Act(obs_, /*explore=*/!msg.test);
+    // A non-finite actor output (a diverged member) is proposed as NaN, so
+    // that the arbiter excludes and counts it, rather than as the stand-in
+    // Act() returns, which would still take part in the ensemble.
+    const bool nonfinite =
+        agent_->stats().nonfinite_actions != nonfinite_before;
     proposal_t proposal;
     proposal.run_id = announce_->run_id;
     proposal.step = msg.step;
@@ -365,7 +349,8 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
     proposal.action_dim = action_dim_;
     proposal.action.resize(static_cast<size_t>(action_dim_));
     for (int i = 0; i < action_dim_; ++i) {
-      proposal.action[static_cast<size_t>(i)] = static_cast<float>(action[i]);
+      proposal.action[static_cast<size_t>(i)] =
+          nonfinite ? NAN : static_cast<float>(action[i]);
     }
     proposal.compute_us = static_cast<int32_t>(MonotonicMicros() - start);
     proposal.utime = WallMicros();
@@ -404,7 +389,7 @@ void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
                        ? 1e6 * stats.window_update_s / stats.window_updates
                        : 0.0),
        std::to_string(agent_->memory().size()), std::to_string(stats.nonfinite),
-       stats.diverged ? "1" : "0"});
+       std::to_string(stats.nonfinite_actions), stats.diverged ? "1" : "0"});
   agent_->ResetWindowStats();
 }
 
@@ -454,7 +439,8 @@ int LearnerProcess::Impl::Run() {
   Subscribe();
   state_ = kReady;
   StartHeartbeat();
-  sim_seen_us_ = idle_since_us_ = MonotonicMicros();
+  watcher_->Heard();
+  idle_since_us_ = MonotonicMicros();
 
   std::string outcome = "completed";
   int code = kExitOk;
@@ -469,19 +455,13 @@ int LearnerProcess::Impl::Run() {
     if (state_ == kReady && now - last_ready_us_ >= kReadyPeriodUs) {
       // Repeated until the first step: a lost ready must not stall a start.
       last_ready_us_ = now;
-      ready_t ready;
-      ready.utime = WallMicros();
-      ready.run_id = announce_->run_id;
-      ready.role = 1;
-      ready.member = options_.member;
-      ready.pid = static_cast<int32_t>(::getpid());
-      ready.host = HostName();
-      bus_->Publish(kReadyChannel, ready);
+      bus_->Publish(kReadyChannel,
+                    MakeReady(announce_->run_id, 1, options_.member));
     }
     // Silence is measured from whichever is later, the sim's last message
     // or the end of this learner's own work (training is not silence).
     const double silent_s =
-        (now - std::max(sim_seen_us_, idle_since_us_)) * 1e-6;
+        (now - std::max(watcher_->last_heard_us(), idle_since_us_)) * 1e-6;
     if (silent_s > config_.peer_timeout_s) {
       outcome = "sim lost: silent for " + FormatShort(silent_s, 3) + " s";
       code = kExitFailure;

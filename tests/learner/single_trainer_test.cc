@@ -69,7 +69,10 @@ TEST(SingleTrainerTest, ProtocolAndFiles) {
   frozen.steps = 1000;
   const SingleTrainerResult r3 = RunSingleTrainer(frozen);
   EXPECT_EQ(r3.updates, r.updates);  // the counter came from the file
-  ASSERT_EQ(r3.tests.size(), 0u);
+  // 10 learning episodes, then the test episode closing the block (the
+  // schedule runs it even though the budget is spent).
+  ASSERT_EQ(r3.tests.size(), 1u);
+  EXPECT_EQ(r3.tests[0].learning_steps, 1000);
   fs::remove_all(out);
 }
 

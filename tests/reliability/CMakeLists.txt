@@ -16,3 +16,8 @@ foreach(test multi_host_test learner_fault_test peer_loss_test
            LABELS reliability)
   add_dependencies(${test} ${HBF_RELIABILITY_DEPS})
 endforeach()
+
+# Builds a NaN checkpoint in-process, so it links the learner and the config.
+hbf_test(divergence_test LIBS hbf_run_config hbf_learner hbf_envs NETNS
+         TIMEOUT 240 LABELS reliability)
+add_dependencies(divergence_test ${HBF_RELIABILITY_DEPS})

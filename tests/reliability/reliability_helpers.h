@@ -197,22 +197,22 @@ class TestHosts {
     prefix_ = "hbfr" + std::to_string(getpid()) + "_";
     bridge_ = prefix_ + "br";
     Ip("netns add " + bridge_);
-    Ip("-n " + bridge_ + " link add br0 type bridge");
-    Ip("-n " + bridge_ + " link set br0 up");
+    IpIn(bridge_, "link add br0 type bridge");
+    IpIn(bridge_, "link set br0 up");
     for (int i = 1; i <= hosts; ++i) {
       const std::string host = prefix_ + "h" + std::to_string(i);
       const std::string veth = "v" + std::to_string(i);
       Ip("netns add " + host);
       names_.push_back(host);
-      Ip("-n " + host + " link add " + veth + " type veth peer name p" +
-         std::to_string(i) + " netns " + bridge_);
-      Ip("-n " + bridge_ + " link set p" + std::to_string(i) + " master br0");
-      Ip("-n " + bridge_ + " link set p" + std::to_string(i) + " up");
-      Ip("-n " + host + " addr add 10.231." + std::to_string(subnet) + "." +
-         std::to_string(10 + i) + "/24 dev " + veth);
-      Ip("-n " + host + " link set " + veth + " up");
-      Ip("-n " + host + " link set lo up");
-      Ip("-n " + host + " route add 224.0.0.0/4 dev " + veth);
+      IpIn(host, "link add " + veth + " type veth peer name p" +
+                     std::to_string(i) + " netns " + bridge_);
+      IpIn(bridge_, "link set p" + std::to_string(i) + " master br0");
+      IpIn(bridge_, "link set p" + std::to_string(i) + " up");
+      IpIn(host, "addr add 10.231." + std::to_string(subnet) + "." +
+                     std::to_string(10 + i) + "/24 dev " + veth);
+      IpIn(host, "link set " + veth + " up");
+      IpIn(host, "link set lo up");
+      IpIn(host, "route add 224.0.0.0/4 dev " + veth);
     }
   }
   ~TestHosts() {
@@ -224,15 +224,28 @@ class TestHosts {
 
   /// `command` run inside host `i` (1-based).
   std::string In(int i, const std::string& command) const {
-    return "ip netns exec " + names_.at(static_cast<size_t>(i - 1)) + " " +
-           command;
+    return Exec(names_.at(static_cast<size_t>(i - 1))) + command;
   }
   const std::string& Name(int i) const {
     return names_.at(static_cast<size_t>(i - 1));
   }
   bool ok() const { return ok_; }
 
+  /// The prefix that runs a command in namespace `name`. nsenter rather
+  /// than `ip netns exec` / `ip -n`: those remount / and /sys, which fails
+  /// where / is not a mount point (a chroot).
+  static std::string Exec(const std::string& name) {
+    return "nsenter --net=/run/netns/" + name + " ";
+  }
+
  private:
+  void IpIn(const std::string& name, const std::string& args) {
+    const auto r = RunCommand(Exec(name) + "ip " + args);
+    if (r.exit_code != 0) {
+      ok_ = false;
+      ADD_FAILURE() << name << ": ip " << args << ": " << r.output;
+    }
+  }
   void Ip(const std::string& args) {
     const auto r = RunCommand("ip " + args);
     if (r.exit_code != 0) {
@@ -268,7 +281,7 @@ inline void RequireNft() {
 }
 
 /// Drops about 1 in `one_in` UDP datagrams to `port` arriving in the
-/// current network namespace (or in `host_prefix`, an "ip netns exec X").
+/// current network namespace (or in `host_prefix`, a TestHosts::Exec(X)).
 inline void DropUdp(int port, int one_in, const std::string& host_prefix = "") {
   const std::string nft = host_prefix + "nft ";
   ASSERT_EQ(RunCommand(nft + "add table inet hbfloss").exit_code, 0);

@@ -1,0 +1,63 @@
+#include "common/run_watcher.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "common/channels.h"
+#include "common/clock.h"
+#include "common/files.h"
+#include "common/signals.h"
+
+namespace hbf {
+
+RunWatcher::RunWatcher(LcmBus* bus, int64_t run_id)
+    : bus_(bus), wanted_run_id_(run_id) {
+  bus_->Subscribe<run_announce_t>(
+      kRunChannel,
+      [this](const run_announce_t& msg, const std::string&) {
+        if (wanted_run_id_ != 0 && msg.run_id != wanted_run_id_) return;
+        if (announce_ && msg.run_id != announce_->run_id) return;
+        if (!announce_) announce_ = msg;
+        Heard();
+      },
+      /*filter_run=*/false);
+}
+
+void RunWatcher::Heard() { last_heard_us_ = MonotonicMicros(); }
+
+bool RunWatcher::WaitForRun(double timeout_s, const std::string& who) {
+  std::fprintf(stderr, "[%s] waiting for a run on %s\n", who.c_str(),
+               bus_->url().c_str());
+  const int64_t deadline =
+      timeout_s > 0 ? MonotonicMicros() + static_cast<int64_t>(timeout_s * 1e6)
+                    : INT64_MAX;
+  while (!announce_ && !StopRequested()) {
+    bus_->HandleTimeout(100);
+    if (MonotonicMicros() > deadline) {
+      throw std::runtime_error("no run announced within " +
+                               FormatShort(timeout_s) + " s");
+    }
+  }
+  return announce_.has_value();
+}
+
+std::string HostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
+  return name;
+}
+
+ready_t MakeReady(int64_t run_id, int8_t role, int32_t member) {
+  ready_t ready;
+  ready.utime = WallMicros();
+  ready.run_id = run_id;
+  ready.role = role;
+  ready.member = member;
+  ready.pid = static_cast<int32_t>(::getpid());
+  ready.host = HostName();
+  return ready;
+}
+
+}  // namespace hbf

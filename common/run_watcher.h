@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "common/lcm_bus.h"
+#include "hbf/ready_t.hpp"
+#include "hbf/run_announce_t.hpp"
+
+namespace hbf {
+
+/// Follows hbf-sim's run announcements (HBF_RUN) for a learner or the
+/// arbiter: picks the run to join (a given id, or the first announced),
+/// and remembers when the sim was last heard, to tell a lost sim.
+class RunWatcher {
+ public:
+  /// Subscribes on `bus`. `run_id` 0 joins the first run announced.
+  RunWatcher(LcmBus* bus, int64_t run_id);
+
+  /// Waits for the run's announcement, at most `timeout_s` (0 = forever)
+  /// or until a stop signal. Returns false on a stop signal; throws
+  /// std::runtime_error on timeout. `who` prefixes the message printed.
+  bool WaitForRun(double timeout_s, const std::string& who);
+
+  bool joined() const { return announce_.has_value(); }
+  /// The first announcement of the joined run (call after WaitForRun).
+  const run_announce_t& announce() const { return *announce_; }
+  int64_t run_id() const { return announce_->run_id; }
+
+  /// Monotonic time (us) the sim was last heard; other sim messages call
+  /// Heard() too.
+  int64_t last_heard_us() const { return last_heard_us_; }
+  void Heard();
+
+ private:
+  LcmBus* bus_;
+  int64_t wanted_run_id_;
+  std::optional<run_announce_t> announce_;
+  int64_t last_heard_us_ = 0;
+};
+
+/// This host's name, for diagnostics.
+std::string HostName();
+
+/// The ready message of a learner (role 1, its member id) or of the arbiter
+/// (role 2, member -1) for run `run_id`.
+ready_t MakeReady(int64_t run_id, int8_t role, int32_t member);
+
+}  // namespace hbf
