@@ -210,6 +210,9 @@ void CheckpointReader::RngState(Rng* rng) {
 std::string AgentFingerprint(const DdpgAgent& agent) {
   std::string text;
   for (const auto& [key, value] : DdpgConfigEntries(agent.config())) {
+    // How the targets were first initialised does not matter once a
+    // checkpoint replaces them, so it does not tie a file to an agent.
+    if (key == "grl_target_init") continue;
     text += key + "=" + value + "\n";
   }
   text += "obs_dim=" + std::to_string(agent.obs_dim()) + "\n";

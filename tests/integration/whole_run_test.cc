@@ -92,6 +92,23 @@ TEST(WholeRunTest, PendulumSixteenLearnersCompletesAndIsDeterministic) {
       dir + "/a/run.lcmlog --compare --output " + dir + "/offline.csv");
   EXPECT_EQ(offline.exit_code, 0) << offline.output;
   EXPECT_GT(ReadCsv(dir + "/offline.csv").size(), 2000u);
+
+  // launch_scripts/replay.sh puts the log back on the network (for
+  // lcm-spy): a listener on the replay URL hears the run's final actions.
+  const auto decided = ReadCsv(dir + "/a/actions.csv").size() - 1;
+  const std::string url = "udpm://239.255.76.67:7751?ttl=0";
+  const auto replay = RunCommand(
+      "('" + testing::BinaryDir() + "/tests/reliability/hbf-test-lcm-probe' '" +
+      url + "' 12 HBF_ACTION > " + dir + "/probe.txt &) && sleep 1 && " +
+      "launch_scripts/replay.sh " + dir + "/a --speed 10 --lcm-url '" + url +
+      "' && sleep 12");
+  EXPECT_EQ(replay.exit_code, 0) << replay.output;
+  const std::string probe = ReadText(dir + "/probe.txt");
+  const size_t at = probe.find("received ");
+  ASSERT_NE(at, std::string::npos) << probe;
+  const long heard = std::stol(probe.substr(at + 9));
+  EXPECT_GE(heard, static_cast<long>(decided) * 95 / 100) << probe;
+  EXPECT_LE(heard, static_cast<long>(decided) + 50) << probe;  // + repeats
 }
 
 TEST(WholeRunTest, HalfCheetahSixteenLearnersPastTheWarmUp) {
