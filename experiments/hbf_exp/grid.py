@@ -255,14 +255,9 @@ def plan(grid, sim_binary):
                         raise ValueError("grid.singles: group %s has no member %d" % (group, index))
                     single_cell(group, index, seed)
     if "prelearned" in grid.modes:
-        for group, _ in grid.groups:
-            if group_info[group][1]:
-                raise ValueError(
-                    "group %s: pre-learned members are not possible with run.grl_compat on %s: "
-                    "hbf-train-single --grl-compat also sets the original target initialisation, "
-                    "which hbf-learner does not, so the checkpoints would not load "
-                    "(docs/experiments.md)" % (group, group_info[group][0])
-                )
+        # grl_compat groups work too: the checkpoint fingerprint leaves out
+        # the original target initialisation that hbf-train-single
+        # --grl-compat turns on (docs/learner.md).
         for seed in grid.seeds:
             for group, _ in grid.groups:
                 for index in range(len(group_info[group][2])):
