@@ -31,6 +31,7 @@ fi
 export HBF_BUILD_DIR=$build
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+[ -n "${HBF_BENCH_KEEP:-}" ] && trap - EXIT
 
 # Seconds per step over the episodes of episodes.csv whose learning_steps
 # exceed $2 (the warm-up), learning and test steps alike.
@@ -38,7 +39,7 @@ per_step() {
   awk -F, -v after="$2" 'NR > 1 {
       if ($7 > after) { if (!started) { t0 = prev; started = 1 } n += $3; t1 = $8 }
       prev = $8 }
-    END { if (n > 0) printf "%.3f %d", 1000 * (t1 - t0) / n, n; else print "nan 0" }' "$1"
+    END { if (n > 0) printf "%.3f %d\n", 1000 * (t1 - t0) / n, n; else print "nan 0" }' "$1"
 }
 
 n=$("$build/sim/hbf-sim" --check --config "$config" | awk -F' = ' '$1 == "members" { print $2 }')
