@@ -98,10 +98,10 @@ TEST(WholeRunTest, PendulumSixteenLearnersCompletesAndIsDeterministic) {
   const auto decided = ReadCsv(dir + "/a/actions.csv").size() - 1;
   const std::string url = "udpm://239.255.76.67:7751?ttl=0";
   const auto replay = RunCommand(
-      "('" + testing::BinaryDir() + "/tests/reliability/hbf-test-lcm-probe' '" +
-      url + "' 12 HBF_ACTION > " + dir + "/probe.txt &) && sleep 1 && " +
-      "launch_scripts/replay.sh " + dir + "/a --speed 10 --lcm-url '" + url +
-      "' && sleep 12");
+      "'" + testing::BinaryDir() + "/tests/reliability/hbf-test-lcm-probe' '" +
+      url + "' 12 HBF_ACTION > " + dir + "/probe.txt & sleep 1; " + "'" +
+      testing::SourceDir() + "/launch_scripts/replay.sh' " + dir +
+      "/a --speed 10 --lcm-url '" + url + "'; status=$?; wait; exit $status");
   EXPECT_EQ(replay.exit_code, 0) << replay.output;
   const std::string probe = ReadText(dir + "/probe.txt");
   const size_t at = probe.find("received ");

@@ -28,7 +28,8 @@ TEST(BadInputMoreTest, ConfigurationKeysAndRanges) {
   ExpectBadInput(sim + " --config " + dir + "/section.ini", "colour.red");
   ExpectBadInput(sim + " --member.2.colour red", "member.2.colour");
   ExpectBadInput(sim + " --ddpg.tau 0", "ddpg.tau = 0");
-  ExpectBadInput(sim + " --ddpg.actor_lr 10", "actor_lr = 10");
+  ExpectBadInput(sim + " --ddpg.actor_lr 1000", "ddpg.actor_lr = 1000");
+  ExpectBadInput(sim + " --ddpg.critic_lr 0", "ddpg.critic_lr = 0");
   ExpectBadInput(sim + " --ddpg.batch_size 0", "batch_size = 0");
   ExpectBadInput(sim + " --run.members 65", "run.members");
   ExpectBadInput(sim + " --run.peer_timeout_s 0.1", "run.peer_timeout_s");
