@@ -48,7 +48,10 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
   Background target(LaunchLocal() + SmallRun(4, 3000, 7852, 852) + common +
                         " --run.out " + dir + "/target",
                     dir + "/target.txt");
-  // The same port again is refused while a run holds it.
+  // The same port again is refused while a run holds it (once the target's
+  // script has taken the port: it makes the run folder after that).
+  ASSERT_TRUE(WaitFor(
+      [&] { return access((dir + "/target/logs").c_str(), F_OK) == 0; }, 60));
   const auto same_port = RunCommand(LaunchLocal() + SmallRun(4, 400, 7852, 9) +
                                     " --run.out " + dir + "/third");
   EXPECT_EQ(same_port.exit_code, 2) << same_port.output;
