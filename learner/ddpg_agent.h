@@ -36,6 +36,10 @@ struct LearnerStats {
   double MeanQ() const {
     return window_updates > 0 ? window_q_sum / window_updates : 0;
   }
+  /// Mean wall time of one update in the window, microseconds.
+  double MeanUpdateUs() const {
+    return window_updates > 0 ? 1e6 * window_update_s / window_updates : 0;
+  }
   void ResetWindow() {
     window_updates = 0;
     window_critic_loss_sum = 0;

@@ -248,9 +248,7 @@ void LearnerProcess::Impl::UpdateSnapshot() {
   snapshot_.replay_size = static_cast<int64_t>(agent_->memory().size());
   snapshot_.critic_loss = stats.MeanCriticLoss();
   snapshot_.actor_q = stats.MeanQ();
-  snapshot_.update_us = stats.window_updates > 0
-                            ? 1e6 * stats.window_update_s / stats.window_updates
-                            : 0.0;
+  snapshot_.update_us = stats.MeanUpdateUs();
   snapshot_.nonfinite = stats.nonfinite + stats.nonfinite_actions;
   snapshot_.ignored = ignored_;
 }
@@ -385,9 +383,7 @@ void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
        std::to_string(episode_steps_),
        std::to_string(stats.updates - episode_updates_start_),
        FormatShort(stats.MeanCriticLoss()), FormatShort(stats.MeanQ()),
-       FormatShort(stats.window_updates > 0
-                       ? 1e6 * stats.window_update_s / stats.window_updates
-                       : 0.0),
+       FormatShort(stats.MeanUpdateUs()),
        std::to_string(agent_->memory().size()), std::to_string(stats.nonfinite),
        std::to_string(stats.nonfinite_actions), stats.diverged ? "1" : "0"});
   agent_->ResetWindowStats();
