@@ -10,6 +10,7 @@ endif()
 configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
 
 add_library(hbf_common STATIC
+  channel_filter.cc
   files.cc
   lcm_bus.cc
   settings.cc

@@ -1,6 +1,9 @@
 #include "common/lcm_bus.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -87,6 +90,57 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
 }
 
 LcmBus::~LcmBus() = default;
+
+void LcmBus::AddSubscription(const std::string& channel_regex,
+                             std::unique_ptr<SubscriptionBase> sub) {
+  const int port = UdpmPort(url_);
+  const char* setting = std::getenv("HBF_KERNEL_FILTER");
+  const bool wanted = port > 0 && kernel_filter_possible_ &&
+                      !(setting != nullptr && std::string(setting) == "0");
+  const bool first = subscriptions_.empty();
+  // LCM opens its receive socket at the first subscription; the socket that
+  // appears then, bound to the run's port, is this bus's. Buses of one
+  // process take their first subscription one at a time, so a second bus
+  // cannot be mistaken for this one.
+  static std::mutex first_subscription_mutex;
+  std::unique_lock<std::mutex> lock(first_subscription_mutex, std::defer_lock);
+  std::vector<int> before;
+  if (wanted && first) {
+    lock.lock();
+    before = UdpSocketsBoundTo(port);
+  }
+  lcm::Subscription* raw =
+      lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw, sub.get());
+  raw->setQueueCapacity(0);  // unbounded: never drop silently
+  subscriptions_.push_back(std::move(sub));
+  if (wanted && first) {
+    std::vector<int> opened;
+    for (const int fd : UdpSocketsBoundTo(port)) {
+      if (std::find(before.begin(), before.end(), fd) == before.end()) {
+        opened.push_back(fd);
+      }
+    }
+    if (opened.size() == 1) receive_fd_ = opened[0];
+    lock.unlock();
+  }
+  if (!wanted || receive_fd_ < 0) return;
+  const std::optional<ChannelMatch> match = ChannelMatchOf(channel_regex);
+  if (!match || (match->prefix && match->literal.empty())) {
+    // A regular expression the filter cannot express, or the logger's ".*"
+    // (every datagram is wanted): no filter at all.
+    kernel_filter_possible_ = false;
+    kernel_filter_active_ = false;
+    DetachSocketFilter(receive_fd_);
+    return;
+  }
+  filter_matches_.push_back(*match);
+  kernel_filter_active_ =
+      AttachSocketFilter(receive_fd_, BuildChannelFilter(filter_matches_));
+  if (!kernel_filter_active_) {
+    kernel_filter_possible_ = false;
+    DetachSocketFilter(receive_fd_);
+  }
+}
 
 int LcmBus::HandleTimeout(int timeout_ms) {
   // LCM dispatches at most one message per call.

@@ -10,6 +10,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/channel_filter.h"
+
 namespace hbf {
 
 /// The LCM URL every hbf process uses unless told otherwise: the host only
@@ -96,11 +98,7 @@ class LcmBus {
                  bool filter_run = true) {
     auto sub = std::make_unique<TypedSubscription<Msg>>(
         this, std::move(handler), filter_run);
-    lcm::Subscription* raw =
-        lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw,
-                        static_cast<SubscriptionBase*>(sub.get()));
-    raw->setQueueCapacity(0);  // unbounded: never drop silently
-    subscriptions_.push_back(std::move(sub));
+    AddSubscription(channel_regex, std::move(sub));
   }
 
   /// Subscribes `handler` to the raw bytes of every message on channels
@@ -110,11 +108,7 @@ class LcmBus {
       std::function<void(const lcm::ReceiveBuffer&, const std::string&)>
           handler) {
     auto sub = std::make_unique<RawSubscription>(this, std::move(handler));
-    lcm::Subscription* raw =
-        lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw,
-                        static_cast<SubscriptionBase*>(sub.get()));
-    raw->setQueueCapacity(0);
-    subscriptions_.push_back(std::move(sub));
+    AddSubscription(channel_regex, std::move(sub));
   }
 
   /// Dispatches one message, waiting at most `timeout_ms` for it. Returns 1
@@ -126,7 +120,21 @@ class LcmBus {
 
   const BusCounters& counters() const { return counters_; }
 
+  /// Whether the kernel drops datagrams of unsubscribed channels before they
+  /// wake this process (common/channel_filter.h): true for udpm buses whose
+  /// subscriptions are all literal names or `PREFIX.*`, unless the
+  /// environment sets HBF_KERNEL_FILTER=0.
+  bool kernel_filter_active() const { return kernel_filter_active_; }
+
  private:
+  struct SubscriptionBase;
+
+  // Subscribes `sub` with an unbounded queue (never drop silently), finds
+  // LCM's receive socket at the first subscription and attaches (or, for a
+  // subscription a filter cannot express, removes) the channel filter.
+  void AddSubscription(const std::string& channel_regex,
+                       std::unique_ptr<SubscriptionBase> sub);
+
   struct SubscriptionBase {
     virtual ~SubscriptionBase() = default;
     virtual void OnRaw(const lcm::ReceiveBuffer* buffer,
@@ -177,6 +185,10 @@ class LcmBus {
 
   std::string url_;
   std::unique_ptr<lcm::LCM> lcm_;
+  int receive_fd_ = -1;  // LCM's udpm receive socket, once found
+  bool kernel_filter_possible_ = true;
+  bool kernel_filter_active_ = false;
+  std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
   std::atomic<int64_t> run_filter_{0};
   std::mutex publish_mutex_;
