@@ -95,13 +95,16 @@ TEST(WholeRunTest, PendulumSixteenLearnersCompletesAndIsDeterministic) {
 
   // launch_scripts/replay.sh puts the log back on the network (for
   // lcm-spy): a listener on the replay URL hears the run's final actions.
+  // The listener stops a second after the replay ends, however long the
+  // replay took on a loaded machine.
   const auto decided = ReadCsv(dir + "/a/actions.csv").size() - 1;
   const std::string url = "udpm://239.255.76.67:7751?ttl=0";
   const auto replay = RunCommand(
       "'" + testing::BinaryDir() + "/tests/reliability/hbf-test-lcm-probe' '" +
-      url + "' 12 HBF_ACTION > " + dir + "/probe.txt & sleep 1; " + "'" +
-      testing::SourceDir() + "/launch_scripts/replay.sh' " + dir +
-      "/a --speed 10 --lcm-url '" + url + "'; status=$?; wait; exit $status");
+      url + "' 600 HBF_ACTION > " + dir + "/probe.txt & probe=$!; sleep 1; " +
+      "'" + testing::SourceDir() + "/launch_scripts/replay.sh' " + dir +
+      "/a --speed 10 --lcm-url '" + url +
+      "'; status=$?; sleep 1; kill -TERM $probe; wait $probe; exit $status");
   EXPECT_EQ(replay.exit_code, 0) << replay.output;
   const std::string probe = ReadText(dir + "/probe.txt");
   const size_t at = probe.find("received ");

@@ -2,20 +2,23 @@
 //
 //   hbf-test-lcm-probe URL SECONDS CHANNEL_REGEX
 //
-// Listens on URL for SECONDS and prints "received N" (messages on channels
-// matching CHANNEL_REGEX). Used to check where a run's traffic reaches.
+// Listens on URL for SECONDS, or until SIGINT/SIGTERM, and prints
+// "received N" (messages on channels matching CHANNEL_REGEX). Used to check
+// where a run's traffic reaches.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "common/clock.h"
 #include "common/lcm_bus.h"
+#include "common/signals.h"
 
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s URL SECONDS CHANNEL_REGEX\n", argv[0]);
     return 2;
   }
+  hbf::InstallStopHandlers();
   hbf::LcmBus bus(argv[1]);
   long received = 0;
   bus.SubscribeRaw(argv[3], [&](const lcm::ReceiveBuffer&, const std::string&) {
@@ -25,7 +28,10 @@ int main(int argc, char** argv) {
       hbf::MonotonicMicros() + static_cast<int64_t>(std::atof(argv[2]) * 1e6);
   std::printf("listening\n");
   std::fflush(stdout);
-  while (hbf::MonotonicMicros() < until) bus.HandleTimeout(50);
+  while (hbf::MonotonicMicros() < until && !hbf::StopRequested()) {
+    bus.HandleTimeout(50);
+  }
+  bus.HandlePending();
   std::printf("received %ld\n", received);
   return 0;
 }
