@@ -2,7 +2,8 @@
 # Whole-ensemble benchmark (figures, not a test), inside a private network
 # namespace:
 #   1. the per-step overhead of messaging and arbitration alone: 16 pendulum
-#      members that answer at once without training (learning off);
+#      members that answer at once without training (learning off), without
+#      and with the kernel-side channel filter (HBF_KERNEL_FILTER);
 #   2. environment steps per second of the 16-member good pendulum group,
 #      training, after the 1000-step warm-up;
 #   3. the compute bound of one step (bench_member_updates: every member's
@@ -47,10 +48,14 @@ off_args=()
 for m in $(seq 0 $((n - 1))); do off_args+=(--member.$m.learning false); done
 
 echo "== 1. messaging + arbitration, $n members answering at once (learning off)"
-"$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 --run.out "$out/overhead" \
-  --run.progress false "${off_args[@]}" > "$out/overhead.log" 2>&1
-read -r ms count < <(per_step "$out/overhead/episodes.csv" 0)
-echo "overhead: $ms ms per step over $count steps"
+# Without, then with, the kernel-side channel filter (docs/protocol.md).
+for filter in 0 1; do
+  HBF_KERNEL_FILTER=$filter "$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 \
+    --run.out "$out/overhead$filter" --run.progress false "${off_args[@]}" \
+    > "$out/overhead$filter.log" 2>&1
+  read -r ms count < <(per_step "$out/overhead$filter/episodes.csv" 0)
+  echo "overhead (kernel filter $([ $filter = 1 ] && echo on || echo off)): $ms ms per step over $count steps"
+done
 
 echo "== 2. $n training members ($(basename "$config")), after the warm-up"
 "$root/launch_scripts/run_local.sh" "$config" --run.steps $((1000 + steps)) \
