@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/check.h"
+#include "common/clock.h"
 #include "learner/checkpoint.h"
 
 namespace hbf {
@@ -110,6 +111,7 @@ int DdpgAgent::Train() {
   const int64_t owed = steps_since_warmup_ * config().replay_steps;
   if (samples_replayed_ >= owed) return 0;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
   int done = 0;
   while (samples_replayed_ < owed) {
     memory_.Sample(&replay_rng_, &ddpg_.batch());
@@ -129,6 +131,7 @@ int DdpgAgent::Train() {
   stats_.window_update_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
+  stats_.window_update_cpu_s += ThreadCpuSeconds() - cpu_start;
   return done;
 }
 

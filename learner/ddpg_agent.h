@@ -29,6 +29,7 @@ struct LearnerStats {
   double window_critic_loss_sum = 0;  // sum of per-update critic losses
   double window_q_sum = 0;            // sum of per-update mean Q(s, mu(s))
   double window_update_s = 0;         // wall seconds spent in Train()
+  double window_update_cpu_s = 0;     // thread CPU seconds spent in Train()
 
   double MeanCriticLoss() const {
     return window_updates > 0 ? window_critic_loss_sum / window_updates : 0;
@@ -40,8 +41,14 @@ struct LearnerStats {
   double MeanUpdateUs() const {
     return window_updates > 0 ? 1e6 * window_update_s / window_updates : 0;
   }
+  /// Mean CPU time of one update in the window (this thread's, so time
+  /// other processes ran while it was preempted is not in it), microseconds.
+  double MeanUpdateCpuUs() const {
+    return window_updates > 0 ? 1e6 * window_update_cpu_s / window_updates : 0;
+  }
   void ResetWindow() {
     window_updates = 0;
+    window_update_cpu_s = 0;
     window_critic_loss_sum = 0;
     window_q_sum = 0;
     window_update_s = 0;

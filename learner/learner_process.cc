@@ -225,8 +225,8 @@ void LearnerProcess::Impl::BuildAgent() {
       out_ + name,
       std::vector<std::string>{"episode", "test", "steps", "updates",
                                "critic_loss", "mean_q", "update_us",
-                               "replay_size", "nonfinite", "nonfinite_actions",
-                               "diverged"},
+                               "update_cpu_us", "replay_size", "nonfinite",
+                               "nonfinite_actions", "diverged"},
       options_.resume ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate);
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
@@ -383,7 +383,7 @@ void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
        std::to_string(episode_steps_),
        std::to_string(stats.updates - episode_updates_start_),
        FormatShort(stats.MeanCriticLoss()), FormatShort(stats.MeanQ()),
-       FormatShort(stats.MeanUpdateUs()),
+       FormatShort(stats.MeanUpdateUs()), FormatShort(stats.MeanUpdateCpuUs()),
        std::to_string(agent_->memory().size()), std::to_string(stats.nonfinite),
        std::to_string(stats.nonfinite_actions), stats.diverged ? "1" : "0"});
   agent_->ResetWindowStats();

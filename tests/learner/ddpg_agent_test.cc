@@ -104,6 +104,20 @@ TEST(DdpgAgentTest, SameTransitionsAndReplaySeedGiveIdenticalWeights) {
   EXPECT_NE(a.ddpg().critic().params(), other_replay.ddpg().critic().params());
 }
 
+TEST(DdpgAgentTest, UpdateTimesAreMeasuredInWallAndCpuTime) {
+  DdpgAgent agent(Small(), 3, Bound(-2), Bound(2), 1, 2);
+  Feed(&agent, 300, 5);
+  const LearnerStats& stats = agent.stats();
+  ASSERT_EQ(stats.window_updates, 4 * 201);
+  EXPECT_GT(stats.MeanUpdateUs(), 0);
+  EXPECT_GT(stats.MeanUpdateCpuUs(), 0);
+  // One thread's CPU time cannot exceed the wall time it spent (clock
+  // granularity aside).
+  EXPECT_LE(stats.window_update_cpu_s, stats.window_update_s * 1.05 + 1e-4);
+  agent.ResetWindowStats();
+  EXPECT_EQ(agent.stats().MeanUpdateCpuUs(), 0);
+}
+
 TEST(DdpgAgentTest, NonFiniteLossStopsTrainingAndKeepsProposalsFinite) {
   DdpgConfig c = Small();
   DdpgAgent agent(c, 3, Bound(-2), Bound(2), 1, 2);

@@ -7,8 +7,9 @@
 #   2. environment steps per second of the 16-member good pendulum group,
 #      training, after the 1000-step warm-up;
 #   3. the compute bound of one step (bench_member_updates: every member's
-#      update time measured alone x its updates per step / 2 cores) and the
-#      ratio of the measured step time to it.
+#      update time measured alone x its updates per step / the cores) and the
+#      ratio of the measured step time to it; and the same bound from the
+#      members' own CPU time in updates during step 2 (learner_NN.csv).
 #
 #   tests/benchmark/whole/bench_ensemble.sh [--steps N] [--config FILE]
 #                                           [--build-dir DIR]
@@ -64,6 +65,27 @@ read -r full_ms full_count < <(per_step "$out/full/episodes.csv" 1000)
 echo "training: $full_ms ms per step over $full_count steps ($(awk -v m="$full_ms" 'BEGIN { printf "%.1f", 1000 / m }') steps/s)"
 
 echo "== 3. compute bound"
-"$build/tests/benchmark/whole/bench_member_updates" --config "$config" | tee "$out/bound.txt"
+cores=$(nproc)
+"$build/tests/benchmark/whole/bench_member_updates" --config "$config" --cores "$cores" | tee "$out/bound.txt"
 bound=$(awk '/compute bound/ { print $6 }' "$out/bound.txt")
 awk -v f="$full_ms" -v b="$bound" 'BEGIN { printf "measured / bound = %.2f (target <= 1.25)\n", f / b }'
+# The same bound from the run itself: the CPU time the members' threads
+# spent in updates during stage 2's window (learner_NN.csv update_cpu_us),
+# per step, over the cores. It includes what running 16 learners side by
+# side costs each update (caches), and excludes messaging and scheduling.
+in_run=$(python3 - "$out/full" 1000 "$cores" <<'PY'
+import csv, glob, sys
+run, after, cores = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+episodes = list(csv.DictReader(open(run + "/episodes.csv")))
+window = {int(r["episode"]) for r in episodes if int(r["learning_steps"]) > after}
+steps = sum(int(r["steps"]) for r in episodes if int(r["episode"]) in window)
+cpu_us = 0.0
+for name in glob.glob(run + "/learner_*.csv"):
+    for r in csv.DictReader(open(name)):
+        if int(r["episode"]) in window:
+            cpu_us += int(r["updates"]) * float(r["update_cpu_us"])
+print("%.3f" % (cpu_us / 1000 / cores / steps))
+PY
+)
+echo "in-run compute bound (update CPU time of the members in stage 2): $in_run ms per step on $cores cores"
+awk -v f="$full_ms" -v b="$in_run" 'BEGIN { printf "measured / in-run bound = %.2f\n", f / b }'
