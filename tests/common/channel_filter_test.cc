@@ -137,6 +137,15 @@ struct Received {
   int other = 0;
 };
 
+// Dispatches until the mix's wanted messages arrived and checks them all.
+void ExpectEveryWantedMessage(LcmBus& receiver, const Received& got) {
+  DispatchUntil(receiver,
+                [&] { return got.wanted == 100 && got.prefixed == 200; });
+  EXPECT_EQ(got.wanted, 100);
+  EXPECT_EQ(got.prefixed, 200);
+  EXPECT_EQ(got.other, 0);
+}
+
 void SubscribeReceiver(LcmBus& bus, Received& got) {
   bus.Subscribe<proposal_t>(
       "HBF_WANTED",
@@ -177,11 +186,7 @@ TEST(ChannelFilterUdpmTest, KernelDropsOnlyUnsubscribedChannels) {
             0);
   close(raw);
 
-  DispatchUntil(receiver,
-                [&] { return got.wanted == 100 && got.prefixed == 200; });
-  EXPECT_EQ(got.wanted, 100);
-  EXPECT_EQ(got.prefixed, 200);
-  EXPECT_EQ(got.other, 0);
+  ExpectEveryWantedMessage(receiver, got);
   EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
   // Exactly the unwanted datagrams were dropped in the kernel.
   EXPECT_EQ(SocketDrops(fd) - drops_before, unwanted);
@@ -226,10 +231,7 @@ TEST(ChannelFilterUdpmTest, SwitchedOffByTheEnvironment) {
   const long drops_before = SocketDrops(fd);
   LcmBus publisher(kUrl);
   PublishMix(publisher);
-  DispatchUntil(receiver,
-                [&] { return got.wanted == 100 && got.prefixed == 200; });
-  EXPECT_EQ(got.wanted, 100);
-  EXPECT_EQ(got.prefixed, 200);
+  ExpectEveryWantedMessage(receiver, got);
   EXPECT_EQ(SocketDrops(fd) - drops_before, 0);
   unsetenv("HBF_KERNEL_FILTER");
 }
