@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -151,8 +152,16 @@ class LcmBus {
                const std::string& channel) override {
       Msg msg;
       const int64_t size = buffer->data_size;
-      if (size > INT32_MAX ||
-          msg.decode(buffer->data, 0, static_cast<int>(size)) < 0) {
+      bool decoded = false;
+      try {
+        // lcm-gen's decoder sizes an array from its length field before it
+        // checks the buffer: a negative length throws std::length_error.
+        decoded = size <= INT32_MAX &&
+                  msg.decode(buffer->data, 0, static_cast<int>(size)) >= 0;
+      } catch (const std::exception&) {
+        decoded = false;
+      }
+      if (!decoded) {
         bus->counters_.decode_errors++;
         return;
       }

@@ -138,5 +138,37 @@ TEST(LcmBusUdpmTest, GarbageDatagramOnSubscribedChannelIsCounted) {
   EXPECT_EQ(bus.counters().decode_errors, 1);
 }
 
+TEST(LcmBusUdpmTest, NegativeArrayLengthIsCountedNotThrown) {
+  LcmBus bus(kUrl);
+  int count = 0;
+  bus.Subscribe<proposal_t>(
+      kProposalChannelPattern,
+      [&](const proposal_t&, const std::string&) { ++count; });
+  // A well-formed proposal whose action_dim (bytes 37..40 after the 8-byte
+  // fingerprint, utime, run_id, step, member and test) is then set to -5:
+  // the fingerprint matches, and lcm-gen's decoder would throw.
+  proposal_t p;
+  p.run_id = 1;
+  p.member = 3;
+  p.action_dim = 1;
+  p.action = {0.f};
+  std::vector<unsigned char> bytes(static_cast<size_t>(p.getEncodedSize()));
+  ASSERT_EQ(p.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
+            static_cast<int>(bytes.size()));
+  ASSERT_EQ(bytes[40], 1);  // big-endian 1: the field is where we think
+  bytes[37] = bytes[38] = bytes[39] = 0xff;
+  bytes[40] = 0xfb;
+  lcm::LCM raw(kUrl);
+  ASSERT_EQ(raw.publish(ProposalChannel(3), bytes.data(),
+                        static_cast<unsigned>(bytes.size())),
+            0);
+  bus.Publish(ProposalChannel(3), p);  // then a good one: it still arrives
+  const int64_t deadline = MonotonicMicros() + 5'000'000;
+  while (count < 1 && MonotonicMicros() < deadline) bus.HandleTimeout(100);
+  bus.HandlePending();
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(bus.counters().decode_errors, 1);
+}
+
 }  // namespace
 }  // namespace hbf
