@@ -72,10 +72,13 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
       have_step = true;
     }
   });
-  while (current < 300 && target.Running()) {
+  // Until a real step to replay was seen too: when this test subscribes
+  // late, the first steps it hears may be past 300 and an episode end.
+  while ((current < 300 || !have_step) && target.Running()) {
     bus.HandleTimeout(50);
   }
   ASSERT_GE(current, 300) << target.Output();
+  ASSERT_TRUE(have_step) << target.Output();
   lcm::LCM raw("udpm://239.255.76.67:7852?ttl=0");
   const std::string garbage = "\x01\x02garbage, not an LCM message body";
   for (int i = 0; i < kEach; ++i) {
