@@ -114,7 +114,7 @@ class ArbiterProcess::Impl {
   std::vector<int64_t> run_active_steps_;
   int64_t run_learning_steps_ = 0;
 
-  final_action_t last_action_;  // repeated when its step is repeated
+  final_action_t last_action_{};  // repeated when its step is repeated
   int64_t repeated_actions_ = 0;
   int64_t last_episode_written_ = -1;
   int8_t state_ = 0;
@@ -311,7 +311,7 @@ void ArbiterProcess::Impl::Decide() {
   const Decision& d = strategy_->Decide(matrix_, status_, pending_test_);
   const int64_t decided = MonotonicMicros();
 
-  final_action_t msg;
+  final_action_t msg{};
   msg.utime = WallMicros();
   msg.run_id = announce_->run_id;
   msg.step = pending_step_;
@@ -399,7 +399,7 @@ void ArbiterProcess::Impl::PublishStatus(bool force) {
   const int64_t now = MonotonicMicros();
   if (!force && now - last_status_us_ < 100'000) return;
   last_status_us_ = now;
-  arbiter_status_t msg;
+  arbiter_status_t msg{};
   msg.utime = WallMicros();
   msg.run_id = announce_ ? announce_->run_id : 0;
   msg.state = state_;

@@ -228,7 +228,7 @@ bool IsProposalChannel(const std::string& channel) {
 
 // What the first pass learns about the chosen run.
 struct LogScan {
-  run_announce_t run;
+  run_announce_t run{};
   std::vector<int64_t> steps;           // decided steps, increasing
   std::vector<uint8_t> test;            // per step
   bool has_online = false;              // steps come from HBF_ACTION
@@ -241,7 +241,7 @@ LogScan ScanLog(const std::string& path, std::optional<int64_t> run_id) {
   bool found = false;
   ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
     if (e.channel != kRunChannel) return true;
-    run_announce_t msg;
+    run_announce_t msg{};
     DecodeOrThrow(path, e, &msg);
     if (run_id && msg.run_id != *run_id) return true;
     scan.run = msg;
@@ -273,13 +273,13 @@ LogScan ScanLog(const std::string& path, std::optional<int64_t> run_id) {
   std::map<int64_t, bool> proposal_steps;
   ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
     if (e.channel == kActionChannel) {
-      final_action_t msg;
+      final_action_t msg{};
       DecodeOrThrow(path, e, &msg);
       if (msg.run_id != run.run_id || action_index.count(msg.step)) return true;
       action_index[msg.step] = actions.size();
       actions.push_back(std::move(msg));
     } else if (IsProposalChannel(e.channel)) {
-      proposal_t msg;
+      proposal_t msg{};
       DecodeOrThrow(path, e, &msg);
       if (msg.run_id == run.run_id && !proposal_steps.count(msg.step)) {
         proposal_steps[msg.step] = msg.test;
@@ -486,12 +486,12 @@ int ReplayLog(const ToolOptions& o, std::ostream& err) {
   ForEachLogEvent(o.input, [&](const lcm::LogEvent& e) {
     int64_t event_step;
     if (e.channel == kActionChannel) {
-      final_action_t msg;
+      final_action_t msg{};
       DecodeOrThrow(o.input, e, &msg);
       if (msg.run_id != run.run_id) return true;
       event_step = msg.step;
     } else if (IsProposalChannel(e.channel)) {
-      proposal_t msg;
+      proposal_t msg{};
       DecodeOrThrow(o.input, e, &msg);
       if (msg.run_id != run.run_id) {
         ++ignored.other_run;

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                              "': letters, digits, '-' and '_' only");
     }
     hbf::LcmBus bus(url);
-    hbf::checkpoint_request_t request;
+    hbf::checkpoint_request_t request{};
     request.utime = hbf::WallMicros();  // the learners' duplicate filter
     request.run_id = run_id;
     request.member = member;

@@ -50,7 +50,7 @@ std::string HostName() {
 }
 
 ready_t MakeReady(int64_t run_id, int8_t role, int32_t member) {
-  ready_t ready;
+  ready_t ready{};
   ready.utime = WallMicros();
   ready.run_id = run_id;
   ready.role = role;

@@ -126,14 +126,14 @@ class LearnerProcess::Impl {
   int64_t episode_updates_start_ = 0;
   int64_t episode_steps_ = 0;
   Eigen::VectorXd obs_, prev_obs_, prev_action_;
-  proposal_t last_proposal_;  // repeated when its step is repeated
+  proposal_t last_proposal_{};  // repeated when its step is repeated
   int64_t repeated_proposals_ = 0;
   int64_t last_checkpoint_request_utime_ = 0;
   std::unique_ptr<CsvWriter> episodes_csv_;
 
   // Heartbeat, published from its own thread.
   std::mutex snapshot_mutex_;
-  learner_status_t snapshot_;
+  learner_status_t snapshot_{};
   std::atomic<bool> heartbeat_stop_{false};
   std::condition_variable heartbeat_wake_;
   std::thread heartbeat_;
@@ -258,7 +258,7 @@ void LearnerProcess::Impl::HeartbeatLoop() {
       static_cast<int64_t>(1e6 / std::max(1.0, config_.heartbeat_hz)));
   std::mutex wait_mutex;
   while (!heartbeat_stop_) {
-    learner_status_t msg;
+    learner_status_t msg{};
     {
       std::lock_guard<std::mutex> lock(snapshot_mutex_);
       msg = snapshot_;
@@ -339,7 +339,7 @@ void LearnerProcess::Impl::OnStep(const step_t& msg) {
     // Act() returns, which would still take part in the ensemble.
     const bool nonfinite =
         agent_->stats().nonfinite_actions != nonfinite_before;
-    proposal_t proposal;
+    proposal_t proposal{};
     proposal.run_id = announce_->run_id;
     proposal.step = msg.step;
     proposal.member = options_.member;

@@ -123,11 +123,11 @@ class SimProcess::Impl {
   int64_t arbiter_seen_us_ = 0;
   int64_t awaited_step_ = -1;
   bool action_arrived_ = false;
-  final_action_t action_msg_;
+  final_action_t action_msg_{};
   int64_t bad_actions_ = 0;
   int64_t stale_actions_ = 0;
   int64_t resent_steps_ = 0;
-  step_t last_step_msg_;  // repeated while its action is awaited
+  step_t last_step_msg_{};  // repeated while its action is awaited
   int64_t safe_actions_ = 0;
   int64_t missing_member_steps_ = 0;
   std::vector<int64_t> active_count_;  // learning steps in the active set
@@ -242,7 +242,7 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   if (!force && now - last_announce_us_ < kAnnouncePeriodUs) return;
   last_announce_us_ = now;
   const EnvSpec& spec = env_->Spec();
-  run_announce_t msg;
+  run_announce_t msg{};
   msg.utime = WallMicros();
   msg.run_id = config_.run_id;
   msg.seq = announce_seq_++;
@@ -381,7 +381,7 @@ bool SimProcess::Impl::PublishStep(const Eigen::VectorXd* prev_obs,
   const EnvSpec& spec = env_->Spec();
   const Eigen::VectorXd obs = env_->EncodedObservation();
   const Eigen::VectorXd state = env_->State();
-  step_t msg;
+  step_t msg{};
   msg.utime = WallMicros();
   msg.run_id = config_.run_id;
   msg.step = step_;
@@ -472,7 +472,7 @@ bool SimProcess::Impl::RunEpisode(int64_t episode, bool test) {
     last_test_return_ = episode_return;
     test_returns_.push_back(episode_return);
   }
-  episode_result_t result;
+  episode_result_t result{};
   result.utime = WallMicros();
   result.run_id = config_.run_id;
   result.episode = static_cast<int32_t>(episode);
@@ -521,7 +521,7 @@ void SimProcess::Impl::MaybeProgress(bool force) {
 
 void SimProcess::Impl::EndRun(int8_t status, const std::string& reason) {
   phase_ = kEnding;
-  run_end_t msg;
+  run_end_t msg{};
   msg.run_id = config_.run_id;
   msg.status = status;
   msg.reason = reason;

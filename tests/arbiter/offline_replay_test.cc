@@ -270,14 +270,14 @@ std::vector<std::vector<float>> WriteLog(const std::string& path,
   lcm::LogFile log(path, "w");
   EXPECT_TRUE(log.good());
   int64_t t = 1000;
-  run_announce_t other;
+  run_announce_t other{};
   other.run_id = 76;
   other.action_dim = 1;
   other.action_min = {-9};
   other.action_max = {9};
   other.num_members = 2;
   other.strategy = "M";
-  run_announce_t run;
+  run_announce_t run{};
   run.run_id = run_id;
   run.phase = 1;
   run.env = "test";
@@ -298,7 +298,7 @@ std::vector<std::vector<float>> WriteLog(const std::string& path,
     for (int j = 0; j < n; ++j) {
       const int i = (j * 3 + step) % n;   // members in varying order
       if (rng.Uniform() < 0.1) continue;  // not in the log: absent
-      proposal_t p;
+      proposal_t p{};
       p.run_id = run_id;
       p.step = step;
       p.member = i;
@@ -316,7 +316,7 @@ std::vector<std::vector<float>> WriteLog(const std::string& path,
       WriteEvent(&log, "HBF_PROPOSAL_0" + std::to_string(i), q, t++);
     }
     const Decision& d = s.Decide(a, status, test);
-    final_action_t f;
+    final_action_t f{};
     f.run_id = run_id;
     f.step = step;
     f.test = test;

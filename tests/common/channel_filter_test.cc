@@ -82,7 +82,7 @@ long SocketDrops(int fd) {
 }
 
 proposal_t Proposal(int step) {
-  proposal_t p;
+  proposal_t p{};
   p.utime = WallMicros();
   p.run_id = 1;
   p.step = step;
@@ -204,7 +204,7 @@ TEST(ChannelFilterUdpmTest, LargeMessageOnSubscribedChannelArrives) {
                              });
   ASSERT_TRUE(receiver.kernel_filter_active());
   LcmBus publisher(kUrl);
-  step_t big;
+  step_t big{};
   big.run_id = 1;
   big.observation_dim = 4000;  // 32 KB of floats: LCM sends it in fragments
   big.state_dim = 4000;

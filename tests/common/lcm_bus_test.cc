@@ -14,7 +14,7 @@ namespace hbf {
 namespace {
 
 proposal_t MakeProposal(int64_t run_id, int64_t step, int member) {
-  proposal_t p;
+  proposal_t p{};
   p.utime = 1;
   p.run_id = run_id;
   p.step = step;
@@ -91,7 +91,7 @@ TEST(LcmBusTest, GarbageDatagramIsCountedNotFatal) {
       [&](const proposal_t&, const std::string&) { ++count; });
   // memq is per handle, so the garbage goes through the bus' own handle: a
   // message of another type on the subscribed channel does not decode.
-  run_announce_t wrong_type;
+  run_announce_t wrong_type{};
   wrong_type.env = "pendulum";
   wrong_type.action_dim = 0;
   bus.Publish(ProposalChannel(3), wrong_type);  // fingerprint mismatch

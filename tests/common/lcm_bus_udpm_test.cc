@@ -30,7 +30,7 @@ constexpr const char* kUrl = "udpm://239.255.76.67:7671?ttl=0";
   if (read(go_fd, &go, 1) != 1) _exit(3);
   try {
     LcmBus bus(kUrl);
-    proposal_t p;
+    proposal_t p{};
     p.run_id = 1;
     p.member = member;
     p.action_dim = 6;
@@ -125,7 +125,7 @@ TEST(LcmBusUdpmTest, GarbageDatagramOnSubscribedChannelIsCounted) {
             static_cast<ssize_t>(packet.size()));
   close(fd);
   // Then a good message: it must still arrive.
-  proposal_t p;
+  proposal_t p{};
   p.run_id = 1;
   p.member = 3;
   p.action_dim = 1;
@@ -147,7 +147,7 @@ TEST(LcmBusUdpmTest, NegativeArrayLengthIsCountedNotThrown) {
   // A well-formed proposal whose action_dim (bytes 37..40 after the 8-byte
   // fingerprint, utime, run_id, step, member and test) is then set to -5:
   // the fingerprint matches, and lcm-gen's decoder would throw.
-  proposal_t p;
+  proposal_t p{};
   p.run_id = 1;
   p.member = 3;
   p.action_dim = 1;

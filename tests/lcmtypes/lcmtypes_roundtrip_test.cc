@@ -53,7 +53,7 @@ void ExpectRoundTrip(const Msg& msg) {
 }
 
 TEST(LcmTypesRoundTripTest, RunAnnounce) {
-  run_announce_t m;
+  run_announce_t m{};
   m.utime = 123456789;
   m.run_id = 42;
   m.seq = 3;
@@ -74,7 +74,7 @@ TEST(LcmTypesRoundTripTest, RunAnnounce) {
 }
 
 TEST(LcmTypesRoundTripTest, Ready) {
-  ready_t m;
+  ready_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.role = 1;
@@ -85,7 +85,7 @@ TEST(LcmTypesRoundTripTest, Ready) {
 }
 
 TEST(LcmTypesRoundTripTest, Step) {
-  step_t m;
+  step_t m{};
   m.utime = 5;
   m.run_id = 6;
   m.step = 1000;
@@ -108,7 +108,7 @@ TEST(LcmTypesRoundTripTest, Step) {
 }
 
 TEST(LcmTypesRoundTripTest, Proposal) {
-  proposal_t m;
+  proposal_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.step = 3;
@@ -121,7 +121,7 @@ TEST(LcmTypesRoundTripTest, Proposal) {
 }
 
 TEST(LcmTypesRoundTripTest, FinalAction) {
-  final_action_t m;
+  final_action_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.step = 3;
@@ -142,7 +142,7 @@ TEST(LcmTypesRoundTripTest, FinalAction) {
 }
 
 TEST(LcmTypesRoundTripTest, LearnerStatus) {
-  learner_status_t m;
+  learner_status_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.member = 3;
@@ -160,7 +160,7 @@ TEST(LcmTypesRoundTripTest, LearnerStatus) {
 }
 
 TEST(LcmTypesRoundTripTest, ArbiterStatus) {
-  arbiter_status_t m;
+  arbiter_status_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.state = 2;
@@ -175,7 +175,7 @@ TEST(LcmTypesRoundTripTest, ArbiterStatus) {
 }
 
 TEST(LcmTypesRoundTripTest, EpisodeResult) {
-  episode_result_t m;
+  episode_result_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.episode = 10;
@@ -190,7 +190,7 @@ TEST(LcmTypesRoundTripTest, EpisodeResult) {
 }
 
 TEST(LcmTypesRoundTripTest, RunEnd) {
-  run_end_t m;
+  run_end_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.status = 0;
@@ -201,7 +201,7 @@ TEST(LcmTypesRoundTripTest, RunEnd) {
 }
 
 TEST(LcmTypesRoundTripTest, CheckpointRequest) {
-  checkpoint_request_t m;
+  checkpoint_request_t m{};
   m.utime = 1;
   m.run_id = 2;
   m.member = -1;

@@ -59,7 +59,7 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
 
   LcmBus bus("udpm://239.255.76.67:7852?ttl=0");
   std::atomic<int64_t> current{-1};
-  step_t seen_step;  // a real step, to replay later
+  step_t seen_step{};  // a real step, to replay later
   std::atomic<bool> have_step{false};
   bus.Subscribe<step_t>("HBF_STEP", [&](const step_t& msg, const std::string&) {
     // Only the sim's steps (not those this test publishes).
@@ -89,14 +89,14 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
     step.run_id = 853;
     step.step = now + 1;
     bus.Publish("HBF_STEP", step);
-    proposal_t proposal;
+    proposal_t proposal{};
     proposal.run_id = 853;
     proposal.step = now;
     proposal.member = 1;
     proposal.action_dim = 1;
     proposal.action = {2.0f};
     bus.Publish("HBF_PROPOSAL_01", proposal);
-    final_action_t action;
+    final_action_t action{};
     action.run_id = 853;
     action.step = now;
     action.action_dim = 1;
