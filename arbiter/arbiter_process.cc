@@ -76,7 +76,7 @@ class ArbiterProcess::Impl {
   ArbiterOptions options_;
   std::unique_ptr<LcmBus> bus_;
   std::unique_ptr<RunWatcher> watcher_;
-  std::optional<run_announce_t> announce_;
+  const run_announce_t* announce_ = nullptr;  // the watcher's, once joined
   RunConfig config_;
   std::unique_ptr<Strategy> strategy_;
   int n_ = 0;
@@ -135,7 +135,7 @@ int ArbiterProcess::Run() { return impl_->Run(); }
 void ArbiterProcess::Impl::JoinRun() {
   watcher_ = std::make_unique<RunWatcher>(bus_.get(), options_.run_id);
   if (!watcher_->WaitForRun(options_.join_timeout_s, "arbiter")) return;
-  announce_ = watcher_->announce();
+  announce_ = &watcher_->announce();
   config_ = ParseEffectiveConfig(announce_->config_text);
   n_ = announce_->num_members;
   k_ = announce_->action_dim;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "common/check.h"
 
@@ -26,7 +27,6 @@ constexpr uint32_t kChannelOffset = kUdpHeaderBytes + 8;
 constexpr size_t kMaxChannelBytes = 63;  // LCM_MAX_CHANNEL_NAME_LENGTH
 constexpr uint32_t kAcceptAll = 0xffffffffu;
 constexpr uint32_t kDrop = 0;
-constexpr int kDefaultLcmPort = 7667;
 
 sock_filter Statement(uint16_t code, uint32_t k) {
   return sock_filter{code, 0, 0, k};
@@ -43,41 +43,38 @@ std::string MatchBytes(const ChannelMatch& m) {
   return bytes;
 }
 
-// Instructions of one match's block: length check, the comparisons, accept.
+// Instructions of one match's block: a length check, a load and compare per
+// chunk of up to 4 bytes (a mismatch skips the rest of the block), accept.
 std::vector<sock_filter> MatchBlock(const ChannelMatch& m) {
   const std::string bytes = MatchBytes(m);
-  std::vector<sock_filter> compare;
-  size_t offset = 0;
-  while (offset < bytes.size()) {
-    const size_t width = bytes.size() - offset >= 4   ? 4
-                         : bytes.size() - offset >= 2 ? 2
-                                                      : 1;
-    uint32_t value = 0;
-    for (size_t i = 0; i < width; ++i) {
-      value = (value << 8) | static_cast<uint8_t>(bytes[offset + i]);
-    }
-    const uint16_t size = width == 4 ? BPF_W : width == 2 ? BPF_H : BPF_B;
-    compare.push_back(
-        Statement(BPF_LD | size | BPF_ABS,
-                  kChannelOffset + static_cast<uint32_t>(offset)));
-    compare.push_back(Jump(BPF_JMP | BPF_JEQ | BPF_K, value, 0, 0));
+  std::vector<std::pair<size_t, size_t>> chunks;  // offset, width
+  for (size_t offset = 0; offset < bytes.size();) {
+    const size_t left = bytes.size() - offset;
+    const size_t width = left >= 4 ? 4 : left >= 2 ? 2 : 1;
+    chunks.emplace_back(offset, width);
     offset += width;
   }
-  // Layout: ld len; jge needed ? next : skip-block; compares...; ret accept.
+  // Instructions after the length check up to and including the ret.
+  const size_t rest = 2 * chunks.size() + 1;
+  HBF_CHECK(rest < 256);
   std::vector<sock_filter> block;
-  const size_t after_length_check = compare.size() + 1;  // to past the ret
-  HBF_CHECK(after_length_check < 256);
   block.push_back(Statement(BPF_LD | BPF_W | BPF_LEN, 0));
   block.push_back(Jump(BPF_JMP | BPF_JGE | BPF_K,
                        kChannelOffset + static_cast<uint32_t>(bytes.size()), 0,
-                       static_cast<uint8_t>(after_length_check)));
-  for (size_t i = 0; i < compare.size(); ++i) {
-    sock_filter insn = compare[i];
-    if ((insn.code & BPF_CLASS(0xff)) == BPF_JMP) {
-      // A mismatch jumps over the rest of the block, past its ret.
-      insn.jf = static_cast<uint8_t>(compare.size() - i);
+                       static_cast<uint8_t>(rest)));
+  for (size_t i = 0; i < chunks.size(); ++i) {
+    const auto [offset, width] = chunks[i];
+    uint32_t value = 0;
+    for (size_t b = 0; b < width; ++b) {
+      value = (value << 8) | static_cast<uint8_t>(bytes[offset + b]);
     }
-    block.push_back(insn);
+    const uint16_t size = width == 4 ? BPF_W : width == 2 ? BPF_H : BPF_B;
+    block.push_back(Statement(BPF_LD | size | BPF_ABS,
+                              kChannelOffset + static_cast<uint32_t>(offset)));
+    // On a mismatch, past the remaining chunks' two instructions and the ret.
+    const size_t skip = 2 * (chunks.size() - i - 1) + 1;
+    block.push_back(
+        Jump(BPF_JMP | BPF_JEQ | BPF_K, value, 0, static_cast<uint8_t>(skip)));
   }
   block.push_back(Statement(BPF_RET | BPF_K, kAcceptAll));
   return block;
@@ -151,22 +148,6 @@ std::vector<int> UdpSocketsBoundTo(int port) {
   }
   closedir(dir);
   return fds;
-}
-
-int UdpmPort(const std::string& url) {
-  const std::string scheme = "udpm://";
-  if (url.compare(0, scheme.size(), scheme) != 0) return -1;
-  std::string host = url.substr(scheme.size());
-  host = host.substr(0, host.find('?'));
-  const size_t colon = host.find(':');
-  if (colon == std::string::npos) return kDefaultLcmPort;
-  const std::string digits = host.substr(colon + 1);
-  if (digits.empty() || digits.size() > 5 ||
-      digits.find_first_not_of("0123456789") != std::string::npos) {
-    return -1;
-  }
-  const int port = std::stoi(digits);
-  return port > 0 && port < 65536 ? port : -1;
 }
 
 bool AttachSocketFilter(int fd, const std::vector<sock_filter>& program) {

@@ -42,10 +42,6 @@ std::vector<sock_filter> BuildChannelFilter(
 /// File descriptors of this process's IPv4 UDP sockets bound to `port`.
 std::vector<int> UdpSocketsBoundTo(int port);
 
-/// The port of a udpm URL (LCM's 7667 when the URL names none), or -1 for a
-/// URL of another scheme or with an unreadable port.
-int UdpmPort(const std::string& url);
-
 /// Attaches `program` to socket `fd`, replacing any filter. Returns false
 /// when the kernel refuses it.
 bool AttachSocketFilter(int fd, const std::vector<sock_filter>& program);

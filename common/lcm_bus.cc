@@ -42,6 +42,21 @@ std::string WithReceiveBuffer(const std::string& url, int bytes) {
   return url + separator + "recv_buf_size=" + std::to_string(bytes);
 }
 
+int UdpmPort(const std::string& url) {
+  if (!StartsWith(url, "udpm://")) return -1;
+  std::string host = url.substr(std::string("udpm://").size());
+  host = host.substr(0, host.find('?'));
+  const size_t colon = host.find(':');
+  if (colon == std::string::npos) return 7667;  // LCM's default port
+  const std::string digits = host.substr(colon + 1);
+  if (digits.empty() || digits.size() > 5 ||
+      digits.find_first_not_of("0123456789") != std::string::npos) {
+    return -1;
+  }
+  const int port = std::stoi(digits);
+  return port > 0 && port < 65536 ? port : -1;
+}
+
 int LcmUrlTtl(const std::string& url) {
   if (!StartsWith(url, "udpm://")) return -1;
   const std::string ttl = QueryValue(url, "ttl");
@@ -87,16 +102,16 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
                              "' (for udpm:// a multicast route is needed, e.g. "
                              "'ip route add 224.0.0.0/4 dev lo')");
   }
+  const char* setting = std::getenv("HBF_KERNEL_FILTER");
+  const bool switched_off = setting != nullptr && std::string(setting) == "0";
+  filter_port_ = switched_off ? -1 : UdpmPort(url_);
 }
 
 LcmBus::~LcmBus() = default;
 
 void LcmBus::AddSubscription(const std::string& channel_regex,
                              std::unique_ptr<SubscriptionBase> sub) {
-  const int port = UdpmPort(url_);
-  const char* setting = std::getenv("HBF_KERNEL_FILTER");
-  const bool wanted = port > 0 && kernel_filter_possible_ &&
-                      !(setting != nullptr && std::string(setting) == "0");
+  const bool wanted = filter_port_ > 0;
   const bool first = subscriptions_.empty();
   // LCM opens its receive socket at the first subscription; the socket that
   // appears then, bound to the run's port, is this bus's. Buses of one
@@ -107,7 +122,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   std::vector<int> before;
   if (wanted && first) {
     lock.lock();
-    before = UdpSocketsBoundTo(port);
+    before = UdpSocketsBoundTo(filter_port_);
   }
   lcm::Subscription* raw =
       lcm_->subscribe(channel_regex, &SubscriptionBase::OnRaw, sub.get());
@@ -115,7 +130,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   subscriptions_.push_back(std::move(sub));
   if (wanted && first) {
     std::vector<int> opened;
-    for (const int fd : UdpSocketsBoundTo(port)) {
+    for (const int fd : UdpSocketsBoundTo(filter_port_)) {
       if (std::find(before.begin(), before.end(), fd) == before.end()) {
         opened.push_back(fd);
       }
@@ -128,7 +143,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   if (!match || (match->prefix && match->literal.empty())) {
     // A regular expression the filter cannot express, or the logger's ".*"
     // (every datagram is wanted): no filter at all.
-    kernel_filter_possible_ = false;
+    filter_port_ = -1;
     kernel_filter_active_ = false;
     DetachSocketFilter(receive_fd_);
     return;
@@ -137,7 +152,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   kernel_filter_active_ =
       AttachSocketFilter(receive_fd_, BuildChannelFilter(filter_matches_));
   if (!kernel_filter_active_) {
-    kernel_filter_possible_ = false;
+    filter_port_ = -1;
     DetachSocketFilter(receive_fd_);
   }
 }

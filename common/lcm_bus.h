@@ -44,6 +44,10 @@ void ValidateLcmUrl(const std::string& url, bool allow_routed_ttl = false);
 /// The TTL of a udpm URL (0 when absent, as LCM assumes); -1 for others.
 int LcmUrlTtl(const std::string& url);
 
+/// The port of a udpm URL (LCM's 7667 when the URL names none), or -1 for a
+/// URL of another scheme or with an unreadable port.
+int UdpmPort(const std::string& url);
+
 /// A small, typed layer over one lcm::LCM handle, shared by every process.
 ///
 /// * Subscriptions never drop silently: their queues are unbounded
@@ -194,8 +198,10 @@ class LcmBus {
 
   std::string url_;
   std::unique_ptr<lcm::LCM> lcm_;
+  // The port whose receive socket gets the channel filter; -1 for no filter
+  // (not udpm, HBF_KERNEL_FILTER=0, or a subscription it cannot express).
+  int filter_port_ = -1;
   int receive_fd_ = -1;  // LCM's udpm receive socket, once found
-  bool kernel_filter_possible_ = true;
   bool kernel_filter_active_ = false;
   std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;

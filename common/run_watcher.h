@@ -23,10 +23,8 @@ class RunWatcher {
   /// std::runtime_error on timeout. `who` prefixes the message printed.
   bool WaitForRun(double timeout_s, const std::string& who);
 
-  bool joined() const { return announce_.has_value(); }
   /// The first announcement of the joined run (call after WaitForRun).
   const run_announce_t& announce() const { return *announce_; }
-  int64_t run_id() const { return announce_->run_id; }
 
   /// Monotonic time (us) the sim was last heard; other sim messages call
   /// Heard() too.

@@ -109,7 +109,7 @@ class LearnerProcess::Impl {
   LearnerOptions options_;
   std::unique_ptr<LcmBus> bus_;
   std::unique_ptr<RunWatcher> watcher_;
-  std::optional<run_announce_t> announce_;
+  const run_announce_t* announce_ = nullptr;  // the watcher's, once joined
   RunConfig config_;
   MemberConfig member_;
   std::unique_ptr<DdpgAgent> agent_;
@@ -154,7 +154,7 @@ void LearnerProcess::Impl::JoinRun() {
                             "learner " + std::to_string(options_.member))) {
     return;
   }
-  announce_ = watcher_->announce();
+  announce_ = &watcher_->announce();
   config_ = ParseEffectiveConfig(announce_->config_text);
   if (options_.member >= config_.num_members()) {
     throw std::invalid_argument(

@@ -51,16 +51,6 @@ TEST(ChannelMatchTest, LiteralsAndPrefixes) {
   EXPECT_FALSE(ChannelMatchOf(std::string(64, 'A')).has_value());
 }
 
-TEST(ChannelMatchTest, UdpmPort) {
-  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:7667?ttl=0"), 7667);
-  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:7700"), 7700);
-  EXPECT_EQ(UdpmPort("udpm://239.255.76.67?ttl=1"), 7667);
-  EXPECT_EQ(UdpmPort("udpm://"), 7667);
-  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:x"), -1);
-  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:70000"), -1);
-  EXPECT_EQ(UdpmPort("memq://"), -1);
-}
-
 // The `drops` column of /proc/net/udp for socket `fd`: datagrams the
 // kernel did not queue on it (filtered out, or a full buffer).
 long SocketDrops(int fd) {
@@ -160,16 +150,29 @@ void SubscribeReceiver(LcmBus& bus, Received& got) {
                             });
 }
 
+// A bus subscribed to the mix's wanted channels, and the kernel's drop count
+// of its socket from StartCounting() on.
+struct Receiver {
+  Receiver() : bus(kUrl) { SubscribeReceiver(bus, got); }
+  void StartCounting() {
+    fd = ReceiveSocket();
+    drops_before = SocketDrops(fd);
+  }
+  long NewDrops() const { return SocketDrops(fd) - drops_before; }
+
+  LcmBus bus;
+  Received got;
+  int fd = -1;
+  long drops_before = -1;
+};
+
 TEST(ChannelFilterUdpmTest, KernelDropsOnlyUnsubscribedChannels) {
   unsetenv("HBF_KERNEL_FILTER");
-  LcmBus receiver(kUrl);
-  Received got;
-  SubscribeReceiver(receiver, got);
-  ASSERT_TRUE(receiver.kernel_filter_active());
-  const int fd = ReceiveSocket();
-  ASSERT_GE(fd, 0);
-  const long drops_before = SocketDrops(fd);
-  ASSERT_GE(drops_before, 0);
+  Receiver receiver;
+  ASSERT_TRUE(receiver.bus.kernel_filter_active());
+  receiver.StartCounting();
+  ASSERT_GE(receiver.fd, 0);
+  ASSERT_GE(receiver.drops_before, 0);
 
   LcmBus publisher(kUrl);
   const int unwanted = PublishMix(publisher);
@@ -186,10 +189,10 @@ TEST(ChannelFilterUdpmTest, KernelDropsOnlyUnsubscribedChannels) {
             0);
   close(raw);
 
-  ExpectEveryWantedMessage(receiver, got);
-  EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
+  ExpectEveryWantedMessage(receiver.bus, receiver.got);
+  EXPECT_EQ(receiver.bus.counters().decode_errors.load(), 0);
   // Exactly the unwanted datagrams were dropped in the kernel.
-  EXPECT_EQ(SocketDrops(fd) - drops_before, unwanted);
+  EXPECT_EQ(receiver.NewDrops(), unwanted);
 }
 
 TEST(ChannelFilterUdpmTest, LargeMessageOnSubscribedChannelArrives) {
@@ -222,38 +225,32 @@ TEST(ChannelFilterUdpmTest, LargeMessageOnSubscribedChannelArrives) {
 
 TEST(ChannelFilterUdpmTest, SwitchedOffByTheEnvironment) {
   setenv("HBF_KERNEL_FILTER", "0", 1);
-  LcmBus receiver(kUrl);
-  Received got;
-  SubscribeReceiver(receiver, got);
-  EXPECT_FALSE(receiver.kernel_filter_active());
-  const int fd = ReceiveSocket();
-  ASSERT_GE(fd, 0);
-  const long drops_before = SocketDrops(fd);
+  Receiver receiver;
+  EXPECT_FALSE(receiver.bus.kernel_filter_active());
+  receiver.StartCounting();
+  ASSERT_GE(receiver.fd, 0);
   LcmBus publisher(kUrl);
   PublishMix(publisher);
-  ExpectEveryWantedMessage(receiver, got);
-  EXPECT_EQ(SocketDrops(fd) - drops_before, 0);
+  ExpectEveryWantedMessage(receiver.bus, receiver.got);
+  EXPECT_EQ(receiver.NewDrops(), 0);
   unsetenv("HBF_KERNEL_FILTER");
 }
 
 TEST(ChannelFilterUdpmTest, RawSubscriptionToEverythingRemovesTheFilter) {
   unsetenv("HBF_KERNEL_FILTER");
-  LcmBus receiver(kUrl);
-  Received got;
-  SubscribeReceiver(receiver, got);
-  ASSERT_TRUE(receiver.kernel_filter_active());
+  Receiver receiver;
+  ASSERT_TRUE(receiver.bus.kernel_filter_active());
   int raw_seen = 0;
-  receiver.SubscribeRaw(
+  receiver.bus.SubscribeRaw(
       ".*", [&](const lcm::ReceiveBuffer&, const std::string&) { raw_seen++; });
-  EXPECT_FALSE(receiver.kernel_filter_active());
-  const int fd = ReceiveSocket();
-  ASSERT_GE(fd, 0);
-  const long drops_before = SocketDrops(fd);
+  EXPECT_FALSE(receiver.bus.kernel_filter_active());
+  receiver.StartCounting();
+  ASSERT_GE(receiver.fd, 0);
   LcmBus publisher(kUrl);
   PublishMix(publisher);
-  DispatchUntil(receiver, [&] { return raw_seen == 700; });
+  DispatchUntil(receiver.bus, [&] { return raw_seen == 700; });
   EXPECT_EQ(raw_seen, 700);  // every datagram of the mix
-  EXPECT_EQ(SocketDrops(fd) - drops_before, 0);
+  EXPECT_EQ(receiver.NewDrops(), 0);
 }
 
 }  // namespace

@@ -117,6 +117,16 @@ TEST(LcmBusTest, UrlValidationAndReceiveBuffer) {
                std::invalid_argument);
 }
 
+TEST(LcmBusTest, UdpmPort) {
+  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:7667?ttl=0"), 7667);
+  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:7700"), 7700);
+  EXPECT_EQ(UdpmPort("udpm://239.255.76.67?ttl=1"), 7667);
+  EXPECT_EQ(UdpmPort("udpm://"), 7667);
+  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:x"), -1);
+  EXPECT_EQ(UdpmPort("udpm://239.255.76.67:70000"), -1);
+  EXPECT_EQ(UdpmPort("memq://"), -1);
+}
+
 TEST(SequenceTrackerTest, CountsGapsDuplicatesAndOld) {
   SequenceTracker t;
   EXPECT_EQ(t.Observe(5), SequenceTracker::Verdict::kFirst);
