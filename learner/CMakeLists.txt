@@ -4,8 +4,11 @@
 # CMakeLists.txt) so that DDPG updates never allocate.
 
 add_library(hbf_learner STATIC
+  acting_policy.cc
+  action_scaling.cc
   activation.cc
   adam.cc
+  background_trainer.cc
   checkpoint.cc
   checkpoint_files.cc
   ddpg.cc

@@ -1,11 +1,13 @@
 #include "learner/ddpg_agent.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "common/check.h"
 #include "common/clock.h"
+#include "learner/action_scaling.h"
 #include "learner/checkpoint.h"
 
 namespace hbf {
@@ -61,25 +63,10 @@ Eigen::VectorXd DdpgAgent::Act(const Eigen::Ref<const Eigen::VectorXd>& obs,
                                bool explore) {
   HBF_CHECK(obs.size() == obs_dim());
   obs_f_ = obs.cast<float>();
-  const Eigen::VectorXf& y = ddpg_.Policy(obs_f_);
-  Eigen::VectorXd action(action_dim());
-  bool finite = true;
-  for (int i = 0; i < action_dim(); ++i) {
-    const double lo = action_min_[i];
-    const double hi = action_max_[i];
-    double yi = static_cast<double>(y[i]);
-    if (!std::isfinite(yi)) {
-      finite = false;
-      yi = 0.0;
-    }
-    action[i] = lo + (yi + 1.0) * 0.5 * (hi - lo);
-  }
-  if (!finite) ++stats_.nonfinite_actions;
-  if (explore) noise_.Apply(action);
-  for (int i = 0; i < action_dim(); ++i) {
-    if (!std::isfinite(action[i]))
-      action[i] = 0.5 * (action_min_[i] + action_max_[i]);
-    action[i] = std::min(std::max(action[i], action_min_[i]), action_max_[i]);
+  Eigen::VectorXd action;
+  if (!ScaleToAction(ddpg_.Policy(obs_f_), action_min_, action_max_,
+                     explore ? &noise_ : nullptr, &action)) {
+    ++stats_.nonfinite_actions;
   }
   return action;
 }
@@ -106,14 +93,14 @@ void DdpgAgent::Observe(const Eigen::Ref<const Eigen::VectorXd>& obs,
   if (memory_.size() >= config().observation_steps) ++steps_since_warmup_;
 }
 
-int DdpgAgent::Train() {
-  if (!learning_ || stats_.diverged) return 0;
+int DdpgAgent::Train(int max_updates) {
+  if (!learning_ || stats_.diverged || max_updates <= 0) return 0;
   const int64_t owed = steps_since_warmup_ * config().replay_steps;
   if (samples_replayed_ >= owed) return 0;
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadCpuSeconds();
   int done = 0;
-  while (samples_replayed_ < owed) {
+  while (samples_replayed_ < owed && done < max_updates) {
     memory_.Sample(&replay_rng_, &ddpg_.batch());
     const Ddpg::UpdateResult result = ddpg_.Update();
     samples_replayed_ += config().batch_size;
@@ -135,13 +122,23 @@ int DdpgAgent::Train() {
   return done;
 }
 
-int64_t DdpgAgent::DropOwedUpdates() {
+int64_t DdpgAgent::owed_updates() const {
+  if (!learning_ || stats_.diverged) return 0;
+  const int64_t owed = steps_since_warmup_ * config().replay_steps;
+  if (samples_replayed_ >= owed) return 0;
+  return (owed - samples_replayed_ + config().batch_size - 1) /
+         config().batch_size;
+}
+
+int64_t DdpgAgent::DropOwedUpdates(int64_t keep) {
   const int64_t owed = steps_since_warmup_ * config().replay_steps;
   if (samples_replayed_ >= owed) return 0;
   const int64_t batches = (owed - samples_replayed_ + config().batch_size - 1) /
                           config().batch_size;
-  samples_replayed_ += batches * config().batch_size;
-  return batches;
+  const int64_t dropped = batches - std::max<int64_t>(0, keep);
+  if (dropped <= 0) return 0;
+  samples_replayed_ += dropped * config().batch_size;
+  return dropped;
 }
 
 void DdpgAgent::WriteState(CheckpointWriter* out, bool include_replay) const {

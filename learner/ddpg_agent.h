@@ -1,5 +1,6 @@
 #pragma once
 
+#include <climits>
 #include <cstdint>
 #include <string>
 
@@ -91,12 +92,18 @@ class DdpgAgent {
   /// observation_steps transitions are stored; after that, updates while
   /// samples_replayed < steps_since_warmup * replay_steps, each adding
   /// batch_size. Returns the number done. Does nothing while learning is
-  /// off or after divergence.
-  int Train();
+  /// off or after divergence. At most `max_updates` are done (a background
+  /// trainer does one at a time); the rest stay owed.
+  int Train(int max_updates = INT_MAX);
 
-  /// Drops the updates owed so far (a learner catching up on a backlog of
-  /// transitions trains on the newest only); returns how many were dropped.
-  int64_t DropOwedUpdates();
+  /// Minibatch updates owed now (what Train() would do).
+  int64_t owed_updates() const;
+
+  /// Drops the updates owed so far but the last `keep` (a learner catching
+  /// up on a backlog of transitions trains on the newest only; a background
+  /// trainer that cannot keep up drops what is beyond its backlog limit);
+  /// returns how many were dropped.
+  int64_t DropOwedUpdates(int64_t keep = 0);
 
   /// Episode start: resets the OU noise state.
   void EpisodeStart() { noise_.Reset(); }

@@ -23,3 +23,6 @@ foreach(t dense_layer_test ddpg_test ddpg_agent_test ddpg_allocation_test
           checkpoint_test)
   target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
 endforeach()
+hbf_test(policy_snapshot_test LIBS hbf_learner)
+hbf_test(background_trainer_test LIBS hbf_learner)
+target_compile_options(background_trainer_test PRIVATE -Wno-maybe-uninitialized)

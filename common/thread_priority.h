@@ -1,0 +1,34 @@
+#pragma once
+
+#include <string>
+
+namespace hbf {
+
+/// Real-time priorities of hbf's control threads (docs/realtime.md,
+/// "Scheduling"): the sim's tick thread above the arbiter above the
+/// learners' acting threads, all above every normal thread.
+constexpr int kSimFifoPriority = 30;
+constexpr int kArbiterFifoPriority = 29;
+constexpr int kLearnerFifoPriority = 28;
+
+/// What was asked of the scheduler and what it granted.
+struct PriorityGrant {
+  bool granted = false;
+  std::string what;  // e.g. "SCHED_FIFO 30 for 2 threads: granted"
+};
+
+/// Moves every thread of this process (the caller and the threads it
+/// started so far, e.g. LCM's receive thread) to SCHED_FIFO at `priority`.
+/// Threads started later inherit it. Never throws: without root or
+/// CAP_SYS_NICE the scheduler refuses, and the grant says why.
+PriorityGrant MakeProcessRealtime(int priority);
+
+/// Moves the calling thread to SCHED_IDLE (it runs only when nothing else
+/// wants the CPU), or, where that is refused, to nice 19.
+PriorityGrant MakeThreadBackground();
+
+/// Moves the calling thread back to normal scheduling (SCHED_OTHER, nice
+/// 0), e.g. a heartbeat thread started by a real-time thread.
+PriorityGrant MakeThreadNormal();
+
+}  // namespace hbf
