@@ -156,16 +156,23 @@ CsvWriter::~CsvWriter() {
 }
 
 void CsvWriter::WriteRow(const std::vector<std::string>& cells) {
-  HBF_CHECK(cells.size() == columns_);
+  WriteRows({cells});
+}
+
+void CsvWriter::WriteRows(const std::vector<std::vector<std::string>>& rows) {
   std::string line;
-  for (size_t i = 0; i < cells.size(); ++i) {
-    if (i > 0) line += ',';
-    line += cells[i];
+  for (const std::vector<std::string>& cells : rows) {
+    HBF_CHECK(cells.size() == columns_);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (i > 0) line += ',';
+      line += cells[i];
+    }
+    line += '\n';
   }
-  line += '\n';
-  // One write per row (O_APPEND); a short write (a full disk) is retried
+  if (line.empty()) return;
+  // One write per call (O_APPEND); a short write (a full disk) is retried
   // for the rest, and a row that still cannot be written whole is cut off
-  // again, so that the file always ends with a whole row.
+  // again (all of them), so that the file always ends with a whole row.
   size_t written = 0;
   while (written < line.size()) {
     const ssize_t n =

@@ -53,6 +53,11 @@ class CsvWriter {
   /// file then ends with the last whole row.
   void WriteRow(const std::vector<std::string>& cells);
 
+  /// Writes several rows with one write (a real-time loop's per-step rows,
+  /// written between episodes); throws as WriteRow() does, and the file
+  /// then ends with the last whole row written before this call.
+  void WriteRows(const std::vector<std::vector<std::string>>& rows);
+
   const std::string& path() const { return path_; }
 
  private:

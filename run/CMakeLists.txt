@@ -2,19 +2,21 @@
 # (docs/architecture.md, "Layers and libraries").
 #
 #   hbf_experiment   the episode loop and the results files shared by hbf-sim
-#                    and hbf-train-single. No LCM.
+#                    and hbf-train-single; a real-time run's measurements.
+#                    No LCM.
 #   hbf_run_config   the run configuration: every key, resolution, the
 #                    effective config. No LCM.
 #   hbf_protocol     the rules of a run as pure state machines (clock passed
 #                    in, messages in and out, no bus): the sim's step exchange
-#                    and start gate, the arbiter's proposal gathering, the
+#                    and start gate, the real-time tick schedule, the
+#                    arbiter's proposal gathering, the
 #                    learner's step rules, silence and timers, outcomes.
 #   hbf_joined_run   reading a run announcement (JoinedRun, MakeRunStrategy),
 #                    for the online processes and the offline replay. No bus.
 #   hbf_run          joining a run over the bus (RunWatcher).
 
-add_library(hbf_experiment STATIC episode_loop.cc results_files.cc run_folder.cc
-            run_report.cc)
+add_library(hbf_experiment STATIC episode_loop.cc latency_record.cc
+            realtime_report.cc results_files.cc run_folder.cc run_report.cc)
 target_link_libraries(hbf_experiment PUBLIC hbf_envs hbf_base)
 
 add_library(hbf_run_config STATIC member_resources.cc run_config.cc)
@@ -30,7 +32,8 @@ add_library(hbf_protocol STATIC
   publish_watch.cc
   sim_contact.cc
   start_gate.cc
-  step_exchange.cc)
+  step_exchange.cc
+  tick_schedule.cc)
 target_link_libraries(hbf_protocol PUBLIC hbf_base hbf_arbiter hbf_lcmtypes)
 
 add_library(hbf_joined_run STATIC joined_run.cc)

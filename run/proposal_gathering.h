@@ -95,6 +95,9 @@ class ProposalGathering {
   /// answer as missing (and one more step silent). Call only when pending.
   Closed Close();
 
+  /// When the pending step's deadline passes (monotonic µs).
+  int64_t DeadlineUs() const { return pending_since_us_ + rules_.deadline_us; }
+
   bool pending() const { return pending_; }
   bool settled() const { return settled_; }
   int64_t pending_step() const { return pending_step_; }

@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "common/channels.h"
 #include "common/clock.h"
+#include "common/files.h"
 #include "common/lcm_bus.h"
 #include "common/random.h"
 
@@ -22,6 +24,34 @@ int64_t NewRunId() {
   Rng rng(static_cast<uint64_t>(WallMicros()) ^
           (static_cast<uint64_t>(::getpid()) << 40));
   return static_cast<int64_t>(rng.NextU64() >> 2) + 1;
+}
+
+// The real-time keys. The control period may be unknown here (empty: the
+// environment's, which hbf-sim fills in); the deadline's default and checks
+// follow the period once it is known.
+void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
+  Settings& s = *settings;
+  c->realtime = s.GetChoice("run.mode") == "realtime";
+  c->time_scale = s.GetDouble("run.time_scale");
+  c->realtime_priority = s.GetBool("run.realtime_priority");
+  c->control_period_ms =
+      s.Has("run.control_period_ms") ? s.GetDouble("run.control_period_ms") : 0;
+  if (c->control_period_ms <= 0) {
+    c->action_deadline_ms = s.Has("run.action_deadline_ms")
+                                ? s.GetDouble("run.action_deadline_ms")
+                                : 0;
+    return;
+  }
+  if (!s.Has("run.action_deadline_ms")) {
+    s.Set("run.action_deadline_ms", FormatExact(c->control_period_ms / 3));
+  }
+  c->action_deadline_ms = s.GetDouble("run.action_deadline_ms");
+  if (c->action_deadline_ms >= c->control_period_ms) {
+    throw ConfigError(
+        "run.action_deadline_ms = " + FormatShort(c->action_deadline_ms) +
+        " must be below the control period (" +
+        FormatShort(c->control_period_ms) + " ms)");
+  }
 }
 
 }  // namespace
@@ -61,6 +91,23 @@ std::vector<ConfigKey> RunConfigKeys() {
                 "repeat a step whose action has not come after this many ms "
                 "(a lost message must not stall the run)"),
       BoolKey("run.progress", "true", "print a progress line"),
+      ChoiceKey("run.mode", "lockstep", {"lockstep", "realtime"},
+                "lockstep: the plant waits for every decision "
+                "(bit-reproducible); realtime: it ticks on the wall clock "
+                "(docs/realtime.md)"),
+      DoubleKey("run.control_period_ms", "", DoubleRange::Closed(1, 1e5),
+                "realtime: the control period in plant time, ms (empty = "
+                "the environment's control step)"),
+      DoubleKey("run.time_scale", "1", DoubleRange::Closed(0.01, 100),
+                "realtime: the plant runs this many times faster than real "
+                "time (periods and deadlines are divided by it)"),
+      DoubleKey("run.action_deadline_ms", "", DoubleRange::Positive(),
+                "realtime: the final action must arrive this long after the "
+                "tick, plant-time ms, below the period (empty = a third of "
+                "the period)"),
+      BoolKey("run.realtime_priority", "true",
+              "realtime: run the control threads at SCHED_FIFO and training "
+              "at SCHED_IDLE where permitted"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),
@@ -76,6 +123,9 @@ std::vector<ConfigKey> RunConfigKeys() {
                 "a member whose heartbeat is older is not waited for, ms"),
       IntKey("arbiter.silent_steps", "3", 1, 1000000,
              "a member missing this many steps in a row is not waited for"),
+      DoubleKey("arbiter.decide_margin_ms", "1", DoubleRange::Closed(0, 1e4),
+                "realtime: the arbiter decides this many wall ms before the "
+                "sim's action deadline"),
       DoubleKey("learner.heartbeat_hz", "10", DoubleRange::Closed(1, 1000),
                 "learner status messages per second"),
       DoubleKey("learner.rejoin_timeout_s", "60", DoubleRange::Closed(0, 86400),
@@ -155,6 +205,7 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.resend_ms = s.GetDouble("run.resend_ms");
   c.progress = s.GetBool("run.progress");
   c.record_actions = s.GetBool("run.record_actions");
+  ResolveRealtimeKeys(&s, &c);
 
   c.lcm_url = s.GetString("lcm.url");
   try {
@@ -186,6 +237,15 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.deadline_ms = s.GetDouble("arbiter.deadline_ms");
   c.heartbeat_timeout_ms = s.GetDouble("arbiter.heartbeat_timeout_ms");
   c.silent_steps = static_cast<int>(s.GetInt("arbiter.silent_steps"));
+  c.decide_margin_ms = s.GetDouble("arbiter.decide_margin_ms");
+  if (c.realtime && c.control_period_ms > 0 &&
+      c.decide_margin_ms >= c.action_deadline_ms / c.time_scale) {
+    throw ConfigError(
+        "arbiter.decide_margin_ms = " + FormatShort(c.decide_margin_ms) +
+        " must be below the wall-clock action deadline (" +
+        FormatShort(c.action_deadline_ms / c.time_scale) +
+        " ms = run.action_deadline_ms / run.time_scale)");
+  }
 
   c.heartbeat_hz = s.GetDouble("learner.heartbeat_hz");
   c.rejoin_timeout_s = s.GetDouble("learner.rejoin_timeout_s");
@@ -251,6 +311,22 @@ RunConfig ParseEffectiveConfig(const std::string& ini_text) {
 
 uint64_t MemberSeed(const RunConfig& config, int member) {
   return Rng::Derived(config.seed, static_cast<uint64_t>(member) + 1).NextU64();
+}
+
+int64_t WallPeriodUs(const RunConfig& config) {
+  return static_cast<int64_t>(config.control_period_ms * 1000 /
+                              config.time_scale);
+}
+
+int64_t WallActionDeadlineUs(const RunConfig& config) {
+  return static_cast<int64_t>(config.action_deadline_ms * 1000 /
+                              config.time_scale);
+}
+
+int64_t ArbiterRealtimeDeadlineUs(const RunConfig& config) {
+  return std::max<int64_t>(
+      0, WallActionDeadlineUs(config) -
+             static_cast<int64_t>(config.decide_margin_ms * 1000));
 }
 
 std::string MemberCheckpointPath(const RunConfig& config, int member) {

@@ -38,6 +38,13 @@ struct RunConfig {
   bool checkpoint_dir_set = false;  // learner.checkpoint_dir given explicitly
   bool progress = true;
   bool record_actions = false;  // actions.csv: every executed action
+  // Real time (docs/realtime.md): the plant ticks on the wall clock.
+  bool realtime = false;          // run.mode = realtime
+  double control_period_ms = 0;   // plant time; 0 = not known yet (the
+                                  // environment's, filled in by hbf-sim)
+  double time_scale = 1;          // wall period = period / time_scale
+  double action_deadline_ms = 0;  // plant time after the tick
+  bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
   // [lcm]
   std::string lcm_url;
   int recv_buf_size = 0;
@@ -46,6 +53,8 @@ struct RunConfig {
   double deadline_ms = 30000;  // longest wait for the proposals of a step
   double heartbeat_timeout_ms = 1000;  // heartbeat silence = not waited for
   int silent_steps = 3;                // missed steps in a row = not waited for
+  double decide_margin_ms = 1;         // realtime: decide this long before the
+                                       // sim's action deadline (wall ms)
   // [learner]
   double heartbeat_hz = 10;
   double rejoin_timeout_s = 60;  // a lost sim is waited for this long more
@@ -71,6 +80,14 @@ Settings MakeRunSettings();
 /// derived value (run.run_id, run.replay_seed, run.out) are filled in, and
 /// written back to `settings` so that its ToIni() is the effective config.
 RunConfig ResolveRunConfig(Settings* settings);
+
+/// Real-time mode: the wall-clock control period and action deadline after
+/// the tick, microseconds (plant time divided by run.time_scale).
+int64_t WallPeriodUs(const RunConfig& config);
+int64_t WallActionDeadlineUs(const RunConfig& config);
+/// Real-time mode: how long after receiving a step the arbiter decides at
+/// the latest, microseconds.
+int64_t ArbiterRealtimeDeadlineUs(const RunConfig& config);
 
 /// Parses an effective config published by hbf-sim.
 RunConfig ParseEffectiveConfig(const std::string& ini_text);

@@ -23,7 +23,13 @@ void StepExchange::Sent(const step_t& msg, int64_t now_us) {
 bool StepExchange::OnAction(const final_action_t& msg, int64_t now_us) {
   arbiter_.Heard(now_us);
   if (msg.step != awaited_step_ || arrived_) {
-    stale_actions_++;
+    const auto late = std::find(expired_.begin(), expired_.end(), msg.step);
+    if (late != expired_.end()) {
+      expired_.erase(late);  // a second copy is stale
+      late_actions_++;
+    } else {
+      stale_actions_++;
+    }
     return false;
   }
   action_ = msg;
@@ -44,6 +50,15 @@ StepExchange::Wait StepExchange::Poll(int64_t now_us) {
     return Wait::kResend;
   }
   return Wait::kKeepWaiting;
+}
+
+void StepExchange::Expire() {
+  if (awaited_step_ < 0 || arrived_) return;
+  constexpr size_t kRemembered = 64;
+  expired_.push_back(awaited_step_);
+  if (expired_.size() > kRemembered) expired_.pop_front();
+  expired_steps_++;
+  awaited_step_ = -1;
 }
 
 StepExchange::Applied StepExchange::Apply(Eigen::VectorXd* action) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 
 #include <Eigen/Core>
 
@@ -60,6 +61,11 @@ class StepExchange {
   /// What to do at `now_us` while a step is awaited.
   Wait Poll(int64_t now_us);
 
+  /// Real time: the awaited step's deadline passed without its action. It
+  /// is no longer awaited; its action, if it still comes, is counted late
+  /// and never applied (to it or to a later step).
+  void Expire();
+
   /// The awaited step's action, once arrived, checked and clamped into the
   /// bounds (`action` is resized). Counts bad actions.
   Applied Apply(Eigen::VectorXd* action);
@@ -75,6 +81,10 @@ class StepExchange {
   int64_t stale_actions() const { return stale_actions_; }
   int64_t resent_steps() const { return resent_steps_; }
   int64_t bad_actions() const { return bad_actions_; }
+  /// Real time: steps expired, and final actions that came after their
+  /// step expired.
+  int64_t expired_steps() const { return expired_steps_; }
+  int64_t late_actions() const { return late_actions_; }
 
  private:
   Eigen::VectorXd action_min_, action_max_;
@@ -88,6 +98,11 @@ class StepExchange {
   int64_t stale_actions_ = 0;
   int64_t resent_steps_ = 0;
   int64_t bad_actions_ = 0;
+  // Steps expired lately (real time), to tell a late action from a stale
+  // one; the oldest are forgotten.
+  std::deque<int64_t> expired_;
+  int64_t expired_steps_ = 0;
+  int64_t late_actions_ = 0;
 };
 
 }  // namespace hbf

@@ -69,6 +69,38 @@ TEST_F(StepExchangeTest, ASecondCopyOfTheAwaitedActionIsStale) {
   EXPECT_EQ(exchange_.action().action[0], 1.f);  // the first one counts
 }
 
+TEST_F(StepExchangeTest, AnExpiredStepsActionIsLateAndNeverApplied) {
+  // Real time: step 4's deadline passes; the plant moves on to step 5.
+  exchange_.Sent(Step(4), 0);
+  exchange_.Expire();
+  EXPECT_FALSE(exchange_.awaiting());
+  EXPECT_EQ(exchange_.expired_steps(), 1);
+  exchange_.Sent(Step(5), 10 * kMs);
+  // Step 4's action comes now: late, not taken for step 5.
+  EXPECT_FALSE(exchange_.OnAction(Action(4, 1, 0), 11 * kMs));
+  EXPECT_EQ(exchange_.late_actions(), 1);
+  EXPECT_TRUE(exchange_.awaiting());
+  EXPECT_FALSE(exchange_.arrived());
+  // A second copy of it, or an action of a step that never expired, is
+  // stale.
+  EXPECT_FALSE(exchange_.OnAction(Action(4, 1, 0), 12 * kMs));
+  EXPECT_FALSE(exchange_.OnAction(Action(2, 1, 0), 12 * kMs));
+  EXPECT_EQ(exchange_.late_actions(), 1);
+  EXPECT_EQ(exchange_.stale_actions(), 2);
+  EXPECT_TRUE(exchange_.OnAction(Action(5, -1, 0), 13 * kMs));
+  Eigen::VectorXd action;
+  exchange_.Apply(&action);
+  EXPECT_EQ(action, Eigen::Vector2d(-1, 0));
+}
+
+TEST_F(StepExchangeTest, ExpiringAStepThatArrivedChangesNothing) {
+  exchange_.Sent(Step(4), 0);
+  EXPECT_TRUE(exchange_.OnAction(Action(4, 1, 0), kMs));
+  exchange_.Expire();
+  EXPECT_TRUE(exchange_.arrived());
+  EXPECT_EQ(exchange_.expired_steps(), 0);
+}
+
 TEST_F(StepExchangeTest, AnEpisodeEndAwaitsNothing) {
   exchange_.Sent(Step(9, /*needs_action=*/false), 0);
   EXPECT_FALSE(exchange_.awaiting());
