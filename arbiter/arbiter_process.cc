@@ -17,6 +17,7 @@
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/signals.h"
+#include "common/thread_priority.h"
 #include "hbf/arbiter_status_t.hpp"
 #include "hbf/episode_result_t.hpp"
 #include "hbf/final_action_t.hpp"
@@ -50,6 +51,7 @@ struct MemberEpisodeStats {
   int64_t active_steps = 0;
   int64_t missing = 0;
   int64_t invalid = 0;
+  int64_t late = 0;  // proposals that came after their step was decided
 };
 
 }  // namespace
@@ -90,6 +92,7 @@ class ArbiterProcess::Impl {
   std::vector<MemberEpisodeStats> episode_stats_;
   int64_t episode_steps_ = 0;
   std::vector<int64_t> run_active_steps_;
+  std::vector<int64_t> late_;  // per member, run total
   int64_t run_learning_steps_ = 0;
 
   final_action_t last_action_{};  // repeated when its step is repeated
@@ -102,6 +105,7 @@ class ArbiterProcess::Impl {
   StallDetector stall_{kStallUs};
   int64_t stalls_ = 0;
   std::unique_ptr<CsvWriter> episodes_csv_;
+  std::unique_ptr<CsvWriter> decisions_csv_;  // final_actions.csv
   std::string out_;
   DuplicateMembers duplicates_;
   PublishWatch publish_watch_;
@@ -128,15 +132,35 @@ void ArbiterProcess::Impl::JoinRun() {
   rules.heartbeat_timeout_us =
       static_cast<int64_t>(run_.config.heartbeat_timeout_ms * 1000);
   rules.silent_steps = run_.config.silent_steps;
+  if (run_.config.realtime) {
+    // The plant does not wait: decide in time for the sim's deadline.
+    rules.deadline_us = ArbiterRealtimeDeadlineUs(run_.config);
+    const std::string priority =
+        run_.config.realtime_priority
+            ? MakeProcessRealtime(kArbiterFifoPriority).what
+            : std::string("normal priority (run.realtime_priority = false)");
+    std::fprintf(
+        stderr, "[arbiter] real time: decides within %s ms of a step; %s\n",
+        FormatShort(rules.deadline_us * 1e-3).c_str(), priority.c_str());
+  }
   gathering_ = std::make_unique<ProposalGathering>(n_, k_, rules);
   episode_stats_.assign(static_cast<size_t>(n_), MemberEpisodeStats{});
   run_active_steps_.assign(static_cast<size_t>(n_), 0);
+  late_.assign(static_cast<size_t>(n_), 0);
   out_ = options_.out.empty() ? run_.config.out : options_.out;
   MakeDirectories(out_);
   std::vector<std::string> header = {
-      "episode",      "test",           "member",  "steps",  "active_steps",
-      "active_share", "moving_average", "missing", "invalid"};
+      "episode",      "test",           "member",  "steps",   "active_steps",
+      "active_share", "moving_average", "missing", "invalid", "late"};
   episodes_csv_ = std::make_unique<CsvWriter>(out_ + "/arbiter.csv", header);
+  if (run_.config.record_actions) {
+    // Every final action as published (run.record_actions), to check the
+    // sim's actions.csv against.
+    std::vector<std::string> columns = {"step", "test", "safe"};
+    for (int j = 0; j < k_; ++j) columns.push_back("a" + std::to_string(j));
+    decisions_csv_ =
+        std::make_unique<CsvWriter>(out_ + "/final_actions.csv", columns);
+  }
   state_ = arbiter_status_t::READY;
   std::fprintf(stderr, "[arbiter] joined run %lld: %d members, %s\n",
                static_cast<long long>(run_.announce.run_id), n_,
@@ -144,10 +168,14 @@ void ArbiterProcess::Impl::JoinRun() {
 }
 
 void ArbiterProcess::Impl::OnProposal(const proposal_t& msg) {
-  if (gathering_->OnProposal(msg.member, msg.step, msg.test, msg.action,
-                             MonotonicMicros()) !=
-      ProposalGathering::ProposalVerdict::kAdmitted) {
-    ignored_++;  // unknown member, late, replayed, far ahead, or duplicate
+  const ProposalGathering::ProposalVerdict verdict = gathering_->OnProposal(
+      msg.member, msg.step, msg.test, msg.action, MonotonicMicros());
+  if (verdict == ProposalGathering::ProposalVerdict::kAdmitted) return;
+  ignored_++;  // unknown member, late, replayed, far ahead, or duplicate
+  if (verdict == ProposalGathering::ProposalVerdict::kStale) {
+    // Its step was decided without it: never used for a later step.
+    late_[static_cast<size_t>(msg.member)]++;
+    episode_stats_[static_cast<size_t>(msg.member)].late++;
   }
 }
 
@@ -227,6 +255,13 @@ void ArbiterProcess::Impl::Decide() {
   msg.decide_us = static_cast<int32_t>(decided - start);
   bus_->Publish(kActionChannel, msg);
   last_action_ = msg;
+  if (decisions_csv_) {
+    std::vector<std::string> row = {std::to_string(msg.step),
+                                    msg.test ? "1" : "0",
+                                    msg.safe_action ? "1" : "0"};
+    for (const float a : msg.action) row.push_back(FormatExact(a));
+    decisions_csv_->WriteRow(row);
+  }
 
   // Book-keeping.
   steps_decided_++;
@@ -264,7 +299,7 @@ void ArbiterProcess::Impl::WriteEpisodeRows(int64_t episode, bool test) {
         {std::to_string(episode), test ? "1" : "0", std::to_string(m),
          std::to_string(episode_steps_), std::to_string(s.active_steps),
          FormatShort(share, 6), FormatExact(ma[m]), std::to_string(s.missing),
-         std::to_string(s.invalid)});
+         std::to_string(s.invalid), std::to_string(s.late)});
   }
   episode_stats_.assign(static_cast<size_t>(n_), MemberEpisodeStats{});
   episode_steps_ = 0;
@@ -287,6 +322,7 @@ void ArbiterProcess::Impl::PublishStatus(bool force) {
   for (int m = 0; m < n_; ++m) {
     msg.live[static_cast<size_t>(m)] = gathering_->Waited(m, now);
   }
+  msg.late = late_;
   bus_->Publish(kArbiterStatusChannel, msg);
   if (state_ == arbiter_status_t::READY && ready_timer_.Due(now)) {
     // Repeated until the run starts: a lost ready must not stall the start.
@@ -325,6 +361,10 @@ void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
                                   run_learning_steps_
                             : 0.0) +
             "\n";
+  }
+  for (int m = 0; m < n_; ++m) {
+    text += "member " + std::to_string(m) + " late_proposals " +
+            std::to_string(late_[static_cast<size_t>(m)]) + "\n";
   }
   WriteFileAtomically(out_ + "/arbiter_summary.txt", text);
 }
@@ -384,7 +424,14 @@ int ArbiterProcess::Impl::Run() {
       break;
     }
     try {
-      bus_->HandleTimeout(kPollMs);
+      // In real time the wait ends at the pending step's deadline to the
+      // microsecond, not at the next 5 ms poll.
+      int64_t wait_us = kPollMs * 1000;
+      if (gathering_->pending() && run_.config.realtime) {
+        wait_us = std::clamp<int64_t>(
+            gathering_->DeadlineUs() - MonotonicMicros(), 0, wait_us);
+      }
+      bus_->HandleTimeoutUs(wait_us);
       while (bus_->HandleTimeout(0) > 0) {
       }
     } catch (const std::runtime_error& e) {

@@ -1,5 +1,8 @@
 #include "common/lcm_bus.h"
 
+#include <poll.h>
+#include <time.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -110,6 +113,23 @@ int LcmBus::HandleTimeout(int timeout_ms) {
     throw std::runtime_error("LCM receive failed on " + url_);
   }
   return status > 0 ? 1 : 0;
+}
+
+int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
+  pollfd fd{};
+  fd.fd = lcm_->getFileno();
+  fd.events = POLLIN;
+  timespec wait{};
+  wait.tv_sec =
+      static_cast<time_t>(std::max<int64_t>(0, timeout_us) / 1'000'000);
+  wait.tv_nsec =
+      static_cast<long>(std::max<int64_t>(0, timeout_us) % 1'000'000 * 1000);
+  const int ready = ::ppoll(&fd, 1, &wait, nullptr);
+  if (ready < 0) {
+    if (errno == EINTR) return 0;  // a signal: the caller checks for a stop
+    throw std::runtime_error("LCM receive failed on " + url_);
+  }
+  return ready > 0 ? HandleTimeout(0) : 0;
 }
 
 int LcmBus::HandlePending() {

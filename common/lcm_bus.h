@@ -109,6 +109,10 @@ class LcmBus {
   /// and rethrows what a handler threw.
   int HandleTimeout(int timeout_ms);
 
+  /// As HandleTimeout(), waiting at most `timeout_us` microseconds: the
+  /// precision a real-time loop needs (LCM's own wait is in milliseconds).
+  int HandleTimeoutUs(int64_t timeout_us);
+
   /// Dispatches everything already pending without waiting (stops at, and
   /// rethrows, the first exception of a handler).
   int HandlePending();

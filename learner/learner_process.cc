@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -19,6 +21,7 @@
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/signals.h"
+#include "common/thread_priority.h"
 #include "hbf/checkpoint_request_t.hpp"
 #include "hbf/learner_status_t.hpp"
 #include "hbf/proposal_t.hpp"
@@ -26,9 +29,12 @@
 #include "hbf/run_announce_t.hpp"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
+#include "learner/acting_policy.h"
+#include "learner/background_trainer.h"
 #include "learner/checkpoint.h"
 #include "learner/checkpoint_files.h"
 #include "learner/ddpg_agent.h"
+#include "learner/policy_snapshot.h"
 #include "run/joined_run.h"
 #include "run/learner_steps.h"
 #include "run/member_claim.h"
@@ -46,6 +52,9 @@ namespace {
 constexpr int64_t kReadyPeriodUs = 1'000'000;
 // A main loop that did not come round for this long was stopped or starved.
 constexpr int64_t kStallUs = 250'000;
+// Real time: a trainer more than this many steps' worth of updates behind
+// drops the oldest owed updates (docs/realtime.md, "Learners").
+constexpr int64_t kBacklogSteps = 100;
 
 }  // namespace
 
@@ -61,9 +70,14 @@ class LearnerProcess::Impl {
   void OnReadyMessage(const ready_t& msg);
   void WatchPublishing(int64_t now);
   void BuildAgent();
+  void StartRealtime();
+  // The agent's figures: the trainer's report in real time (the agent
+  // belongs to the training thread), else the agent's own.
+  LearnerStats Stats() const;
+  int64_t ReplaySize() const;
   void Subscribe();
   void HandleInbox();
-  void OnStep(const step_t& msg, int64_t backlog_through);
+  void OnStep(const step_t& msg, int64_t received_us, int64_t backlog_through);
   void EndEpisode(const step_t& msg);
   // Writes a checkpoint; on failure says so and returns the reason
   // ("checkpoint failed: ..."), else "".
@@ -81,14 +95,24 @@ class LearnerProcess::Impl {
   RunConfig& config_ = run_.config;
   MemberConfig member_;
   std::unique_ptr<DdpgAgent> agent_;
+  // Real time: acting on snapshots of the actor, training in a thread.
+  std::unique_ptr<PolicySnapshot> policy_snapshot_;
+  std::unique_ptr<ActingPolicy> acting_;
+  std::unique_ptr<BackgroundTrainer> trainer_;
+  int64_t episode_dropped_start_ = 0;
+  // Proposal latency (step received to proposal published) this episode.
+  int64_t episode_proposals_ = 0;
+  double episode_propose_us_sum_ = 0;
+  int64_t episode_propose_us_max_ = 0;
   int obs_dim_ = 0;
   int action_dim_ = 0;
   std::string out_;
 
   // Step handling.
   std::unique_ptr<LearnerSteps> steps_;
-  std::deque<step_t> inbox_;     // received, not yet handled
-  int64_t dropped_updates_ = 0;  // updates owed for backlog steps, dropped
+  std::deque<step_t> inbox_;      // received, not yet handled
+  std::deque<int64_t> inbox_us_;  // when each was received (monotonic)
+  int64_t dropped_updates_ = 0;   // updates owed for backlog steps, dropped
   StallDetector stall_{kStallUs};
   int64_t ignored_ = 0;
   int64_t idle_since_us_ = 0;  // when the learner last finished working
@@ -257,10 +281,11 @@ void LearnerProcess::Impl::BuildAgent() {
   // A resumed learner (restarted during its run) keeps the rows it wrote.
   episodes_csv_ = std::make_unique<CsvWriter>(
       out_ + name,
-      std::vector<std::string>{"episode", "test", "steps", "updates",
-                               "critic_loss", "mean_q", "update_us",
-                               "update_cpu_us", "replay_size", "nonfinite",
-                               "nonfinite_actions", "diverged"},
+      std::vector<std::string>{
+          "episode", "test", "steps", "updates", "critic_loss", "mean_q",
+          "update_us", "update_cpu_us", "replay_size", "nonfinite",
+          "nonfinite_actions", "diverged", "updates_per_step",
+          "updates_dropped", "propose_us_mean", "propose_us_max"},
       options_.resume ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate);
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
@@ -271,15 +296,54 @@ void LearnerProcess::Impl::BuildAgent() {
                member_.learning ? "on" : "off", source.c_str());
 }
 
+void LearnerProcess::Impl::StartRealtime() {
+  // Before the heartbeat and the trainer start: the acting thread and the
+  // LCM receive thread become real-time; the threads started after them
+  // set their own (lower) priority.
+  const std::string acting =
+      config_.realtime_priority
+          ? MakeProcessRealtime(kLearnerFifoPriority).what
+          : std::string("normal priority (run.realtime_priority = false)");
+  policy_snapshot_ =
+      std::make_unique<PolicySnapshot>(agent_->ddpg().actor().params());
+  acting_ = std::make_unique<ActingPolicy>(
+      agent_->ddpg().actor(), agent_->action_min(), agent_->action_max(),
+      policy_snapshot_.get());
+  const DdpgConfig& d = member_.ddpg;
+  const int64_t max_owed = std::max<int64_t>(
+      1, (kBacklogSteps * d.replay_steps + d.batch_size - 1) / d.batch_size);
+  trainer_ =
+      std::make_unique<BackgroundTrainer>(agent_.get(), policy_snapshot_.get(),
+                                          max_owed, config_.realtime_priority);
+  std::fprintf(stderr,
+               "[learner %d] real time: acting thread %s; training thread "
+               "%s\n",
+               options_.member, acting.c_str(),
+               trainer_->report().priority.c_str());
+}
+
+LearnerStats LearnerProcess::Impl::Stats() const {
+  if (!trainer_) return agent_->stats();
+  LearnerStats stats = trainer_->report().stats;
+  stats.nonfinite_actions += acting_->nonfinite_actions();
+  return stats;
+}
+
+int64_t LearnerProcess::Impl::ReplaySize() const {
+  return trainer_ ? trainer_->report().replay_size
+                  : static_cast<int64_t>(agent_->memory().size());
+}
+
 void LearnerProcess::Impl::UpdateSnapshot() {
-  const LearnerStats& stats = agent_->stats();
+  const LearnerStats stats = Stats();
+  const int64_t replay_size = ReplaySize();
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   snapshot_.run_id = run_.announce.run_id;
   snapshot_.member = options_.member;
   snapshot_.last_step = steps_->sequence().last();
   snapshot_.transitions = stats.transitions;
   snapshot_.updates = stats.updates;
-  snapshot_.replay_size = static_cast<int64_t>(agent_->memory().size());
+  snapshot_.replay_size = replay_size;
   snapshot_.critic_loss = stats.MeanCriticLoss();
   snapshot_.actor_q = stats.MeanQ();
   snapshot_.update_us = stats.MeanUpdateUs();
@@ -288,6 +352,8 @@ void LearnerProcess::Impl::UpdateSnapshot() {
 }
 
 void LearnerProcess::Impl::HeartbeatLoop() {
+  // Started by a real-time acting thread: the heartbeat is no control work.
+  if (trainer_) MakeThreadNormal();
   const auto period = std::chrono::microseconds(
       static_cast<int64_t>(1e6 / std::max(1.0, config_.heartbeat_hz)));
   std::mutex wait_mutex;
@@ -322,12 +388,15 @@ void LearnerProcess::Impl::HandleInbox() {
   const int64_t backlog_through = steps_->BacklogThrough(inbox_);
   while (!inbox_.empty()) {
     const step_t msg = std::move(inbox_.front());
+    const int64_t received_us = inbox_us_.front();
     inbox_.pop_front();
-    OnStep(msg, backlog_through);
+    inbox_us_.pop_front();
+    OnStep(msg, received_us, backlog_through);
   }
 }
 
-void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t backlog_through) {
+void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t received_us,
+                                  int64_t backlog_through) {
   using Kind = LearnerSteps::Plan::Kind;
   const LearnerSteps::Plan plan = steps_->OnStep(msg, backlog_through);
   switch (plan.kind) {
@@ -362,19 +431,31 @@ void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t backlog_through) {
     obs_[i] = msg.observation[static_cast<size_t>(i)];
   }
   if (plan.episode_start) {
-    agent_->EpisodeStart();
-    episode_updates_start_ = agent_->stats().updates;
+    agent_->EpisodeStart();  // the noise, which the trainer never touches
+    episode_updates_start_ = Stats().updates;
+    if (trainer_) episode_dropped_start_ = trainer_->report().dropped_updates;
+    episode_proposals_ = 0;
+    episode_propose_us_sum_ = 0;
+    episode_propose_us_max_ = 0;
   }
   // 1. The proposal for the new observation, before any training on the
   //    previous transition (the original order).
   if (plan.propose) {
-    const int64_t nonfinite_before = agent_->stats().nonfinite_actions;
-    const Eigen::VectorXd action = agent_->Act(obs_, /*explore=*/!msg.test);
+    Eigen::VectorXd action;
+    bool nonfinite = false;
+    if (acting_) {
+      // Real time: the newest published weights, never a wait for an
+      // update.
+      nonfinite =
+          !acting_->Act(obs_, msg.test ? nullptr : &agent_->noise(), &action);
+    } else {
+      const int64_t nonfinite_before = agent_->stats().nonfinite_actions;
+      action = agent_->Act(obs_, /*explore=*/!msg.test);
+      nonfinite = agent_->stats().nonfinite_actions != nonfinite_before;
+    }
     // A non-finite actor output (a diverged member) is proposed as NaN, so
     // that the arbiter excludes and counts it, rather than as the stand-in
     // Act() returns, which would still take part in the ensemble.
-    const bool nonfinite =
-        agent_->stats().nonfinite_actions != nonfinite_before;
     proposal_t proposal{};
     proposal.run_id = run_.announce.run_id;
     proposal.step = msg.step;
@@ -386,10 +467,16 @@ void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t backlog_through) {
       proposal.action[static_cast<size_t>(i)] =
           nonfinite ? NAN : static_cast<float>(action[i]);
     }
-    proposal.compute_us = static_cast<int32_t>(MonotonicMicros() - start);
+    // From the step's arrival: a step that waited behind training counts.
+    proposal.compute_us = static_cast<int32_t>(std::min<int64_t>(
+        INT32_MAX, MonotonicMicros() - std::min(start, received_us)));
     proposal.utime = WallMicros();
     bus_->Publish(ProposalChannel(options_.member), proposal);
     steps_->Proposed(proposal);
+    episode_proposals_++;
+    episode_propose_us_sum_ += proposal.compute_us;
+    episode_propose_us_max_ =
+        std::max<int64_t>(episode_propose_us_max_, proposal.compute_us);
   }
   // 2. Store the shared transition and train (learning episodes only).
   if (plan.store) {
@@ -399,9 +486,16 @@ void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t backlog_through) {
     for (int i = 0; i < action_dim_; ++i) {
       prev_action_[i] = msg.prev_action[static_cast<size_t>(i)];
     }
-    agent_->Observe(prev_obs_, prev_action_, msg.reward, obs_, msg.absorbing);
-    if (plan.train) agent_->Train();
-    if (plan.skip_updates) dropped_updates_ += agent_->DropOwedUpdates();
+    if (trainer_) {
+      // Real time: stored and trained on in the training thread; a backlog
+      // is bounded there, not here.
+      trainer_->Add(
+          {prev_obs_, prev_action_, msg.reward, obs_, msg.absorbing != 0});
+    } else {
+      agent_->Observe(prev_obs_, prev_action_, msg.reward, obs_, msg.absorbing);
+      if (plan.train) agent_->Train();
+      if (plan.skip_updates) dropped_updates_ += agent_->DropOwedUpdates();
+    }
   }
   if (plan.bad_reward) ignored_++;  // a non-finite reward is never learned from
   if (plan.end_episode) EndEpisode(msg);
@@ -410,21 +504,48 @@ void LearnerProcess::Impl::OnStep(const step_t& msg, int64_t backlog_through) {
 }
 
 void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
-  const LearnerStats& stats = agent_->stats();
+  const LearnerStats stats = Stats();
+  const int64_t updates = stats.updates - episode_updates_start_;
+  const int64_t steps = steps_->episode_steps();
+  const int64_t dropped =
+      trainer_ ? trainer_->report().dropped_updates - episode_dropped_start_
+               : 0;
   episodes_csv_->WriteRow(
-      {std::to_string(msg.episode), msg.test ? "1" : "0",
-       std::to_string(steps_->episode_steps()),
-       std::to_string(stats.updates - episode_updates_start_),
-       FormatShort(stats.MeanCriticLoss()), FormatShort(stats.MeanQ()),
-       FormatShort(stats.MeanUpdateUs()), FormatShort(stats.MeanUpdateCpuUs()),
-       std::to_string(agent_->memory().size()), std::to_string(stats.nonfinite),
-       std::to_string(stats.nonfinite_actions), stats.diverged ? "1" : "0"});
-  agent_->ResetWindowStats();
+      {std::to_string(msg.episode), msg.test ? "1" : "0", std::to_string(steps),
+       std::to_string(updates), FormatShort(stats.MeanCriticLoss()),
+       FormatShort(stats.MeanQ()), FormatShort(stats.MeanUpdateUs()),
+       FormatShort(stats.MeanUpdateCpuUs()), std::to_string(ReplaySize()),
+       std::to_string(stats.nonfinite), std::to_string(stats.nonfinite_actions),
+       stats.diverged ? "1" : "0",
+       FormatShort(steps > 0 ? static_cast<double>(updates) / steps : 0.0),
+       std::to_string(dropped),
+       FormatShort(episode_proposals_ > 0
+                       ? episode_propose_us_sum_ / episode_proposals_
+                       : 0.0),
+       std::to_string(episode_propose_us_max_)});
+  if (trainer_) {
+    trainer_->ResetWindow();
+  } else {
+    agent_->ResetWindowStats();
+  }
 }
 
 std::string LearnerProcess::Impl::Checkpoint(const std::string& path) {
   try {
-    SaveCheckpoint(*agent_, path, config_.save_replay);
+    if (trainer_) {
+      // Between two updates, the training thread held meanwhile.
+      std::exception_ptr error;
+      trainer_->WithAgent([&](DdpgAgent& agent) {
+        try {
+          SaveCheckpoint(agent, path, config_.save_replay);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+      if (error) std::rethrow_exception(error);
+    } else {
+      SaveCheckpoint(*agent_, path, config_.save_replay);
+    }
     std::fprintf(stderr, "[learner %d] checkpoint %s\n", options_.member,
                  path.c_str());
     return "";
@@ -443,6 +564,7 @@ void LearnerProcess::Impl::Subscribe() {
                             // behind it is.
                             watcher_->Heard();
                             inbox_.push_back(msg);
+                            inbox_us_.push_back(MonotonicMicros());
                           });
   bus_->Subscribe<run_end_t>(
       kRunEndChannel,
@@ -476,6 +598,7 @@ int LearnerProcess::Impl::Run() {
   if (!joined_) return kExitStopped;
   if (!ClaimMember()) return kExitStopped;
   BuildAgent();
+  if (config_.realtime) StartRealtime();
   Subscribe();
   state_ = learner_status_t::READY;
   StartHeartbeat();
@@ -552,6 +675,7 @@ int LearnerProcess::Impl::Run() {
     }
   }
   state_ = learner_status_t::FINISHED;
+  if (trainer_) trainer_->Stop();  // after the update in progress
   // A checkpoint that could not be written loses the agent: a failure of
   // this member, also after a stop (unless it already failed otherwise).
   const std::string failure =
@@ -576,7 +700,10 @@ int LearnerProcess::Impl::Run() {
                static_cast<long long>(steps_->sequence().gaps()),
                static_cast<long long>(repeated_proposals_),
                static_cast<long long>(steps_->backlog_steps()),
-               static_cast<long long>(dropped_updates_), contact_->rejoins(),
+               static_cast<long long>(
+                   dropped_updates_ +
+                   (trainer_ ? trainer_->report().dropped_updates : 0)),
+               contact_->rejoins(),
                static_cast<long long>(bus_->counters().decode_errors.load()),
                static_cast<long long>(bus_->counters().foreign_run.load()),
                static_cast<long long>(bus_->counters().publish_errors.load()),

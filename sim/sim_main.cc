@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/files.h"
 #include "common/process_main.h"
 #include "common/signals.h"
 #include "run/member_resources.h"
@@ -45,12 +46,19 @@ int main(int argc, char** argv) {
           help.c_str());
       return hbf::kExitOk;
     }
-    const hbf::RunConfig config = hbf::ResolveRunConfig(&settings);
-    const std::string effective = settings.ToIni();
+    hbf::RunConfig config = hbf::ResolveRunConfig(&settings);
     // The environment must build too (e.g. the half-cheetah model loads),
     // and every member must fit in memory.
     const hbf::EnvSpec spec =
         hbf::MakeEnvironment(config.env, config.env_options)->Spec();
+    if (config.realtime && config.control_period_ms <= 0) {
+      // The environment's control step; announced, so every process reads
+      // the same period and deadline.
+      settings.Set("run.control_period_ms",
+                   hbf::FormatExact(spec.control_step_s * 1000));
+      config = hbf::ResolveRunConfig(&settings);
+    }
+    const std::string effective = settings.ToIni();
     const std::string warning = hbf::CheckMemberMemory(
         config, spec.encoded_dim, spec.action_dim, hbf::PhysicalMemoryBytes());
     if (!warning.empty())

@@ -17,9 +17,11 @@
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/signals.h"
+#include "common/thread_priority.h"
 #include "hbf/arbiter_status_t.hpp"
 #include "hbf/episode_result_t.hpp"
 #include "hbf/final_action_t.hpp"
+#include "hbf/learner_status_t.hpp"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
 #include "hbf/run_end_t.hpp"
@@ -29,12 +31,14 @@
 #include "run/member_watch.h"
 #include "run/outcome.h"
 #include "run/publish_watch.h"
+#include "run/realtime_report.h"
 #include "run/results_files.h"
 #include "run/run_folder.h"
 #include "run/run_report.h"
 #include "run/silence_watch.h"
 #include "run/start_gate.h"
 #include "run/step_exchange.h"
+#include "run/tick_schedule.h"
 #include "sim/env_factory.h"
 #include "sim/experiment_schedule.h"
 
@@ -68,8 +72,21 @@ class SimProcess::Impl : public EpisodeDriver {
   // its steps (EpisodeDriver).
   bool RunOneEpisode(int64_t episode, bool test);
   bool OnStep(const EpisodeStep& step, Eigen::VectorXd* action) override;
+  step_t MakeStep(const EpisodeStep& step) const;
+  void PublishStep(const step_t& msg);
   bool WaitForAction(Eigen::VectorXd* action);
-  void RecordAction(const Eigen::VectorXd& action);
+  void CountDecision(const final_action_t& msg);
+  void RecordAction(const Eigen::VectorXd& action, int64_t step, bool test,
+                    bool safe, const char* source);
+
+  // Real time (docs/realtime.md): the step at its tick, the action by the
+  // deadline or the held one.
+  void StartRealtime();
+  bool OnRealtimeStep(const EpisodeStep& step, Eigen::VectorXd* action);
+  // Serves the bus until `until_us` (monotonic), or until the awaited
+  // action arrived when `until_action`; false on a stop or a lost peer.
+  bool ServeUntil(int64_t until_us, bool until_action);
+  std::vector<MemberTiming> MemberTimings() const;
 
   // Housekeeping while waiting.
   void Poll(int timeout_ms);
@@ -114,6 +131,15 @@ class SimProcess::Impl : public EpisodeDriver {
   std::unique_ptr<RunFolder> folder_;
   std::unique_ptr<ResultsFiles> results_;
   std::unique_ptr<CsvWriter> actions_csv_;
+
+  // Real time.
+  std::unique_ptr<TickSchedule> ticks_;
+  std::unique_ptr<RealtimeReport> realtime_;
+  Eigen::VectorXd held_action_;          // the action executed at the last step
+  Eigen::VectorXd safe_action_;          // zero, clamped into the bounds
+  std::vector<int64_t> late_proposals_;  // per member (arbiter status)
+  std::vector<int64_t> member_updates_;  // per member (learner heartbeats)
+  std::vector<int64_t> member_owed_;     // updates the ratio asks for
 };
 
 SimProcess::SimProcess(RunConfig config, std::string effective_ini)
@@ -135,6 +161,8 @@ void SimProcess::Impl::PrepareRunFolder() {
     for (int i = 0; i < env_->Spec().action_dim; ++i) {
       header.push_back("a" + std::to_string(i));
     }
+    // Real time: where the executed action came from (final, held, safe).
+    if (config_.realtime) header.push_back("source");
     actions_csv_ =
         std::make_unique<CsvWriter>(config_.out + "/actions.csv", header);
   }
@@ -157,10 +185,28 @@ void SimProcess::Impl::Subscribe() {
         exchange_->HeardArbiter(MonotonicMicros());
         start_gate_->OnArbiterStatus(msg);
         members_.OnArbiterStatus(msg, MonotonicMicros());
+        if (msg.num_members == config_.num_members() &&
+            msg.late.size() == late_proposals_.size()) {
+          late_proposals_ = msg.late;
+        }
       });
   bus_->Subscribe<final_action_t>(
       kActionChannel, [this](const final_action_t& msg, const std::string&) {
         exchange_->OnAction(msg, MonotonicMicros());
+      });
+  if (!config_.realtime) return;
+  bus_->Subscribe<learner_status_t>(
+      kLearnerStatusChannelPattern,
+      [this](const learner_status_t& msg, const std::string&) {
+        if (msg.member < 0 || msg.member >= config_.num_members()) return;
+        const size_t m = static_cast<size_t>(msg.member);
+        const DdpgConfig& d = config_.members[m].ddpg;
+        member_updates_[m] = msg.updates;
+        member_owed_[m] =
+            config_.members[m].learning
+                ? OwedUpdates(msg.transitions, d.observation_steps,
+                              d.replay_steps, d.batch_size)
+                : 0;
       });
 }
 
@@ -278,13 +324,18 @@ bool SimProcess::Impl::WaitForAction(Eigen::VectorXd* action) {
     }
   }
   const final_action_t& msg = exchange_->action();
+  CountDecision(msg);
+  exchange_->Apply(action);
+  RecordAction(*action, msg.step, msg.test, msg.safe_action, nullptr);
+  return true;
+}
+
+void SimProcess::Impl::CountDecision(const final_action_t& msg) {
   if (msg.safe_action) safe_actions_++;
   missing_member_steps_ += msg.num_missing;
   if (msg.num_members == config_.num_members()) {
     absence_->OnDecision(msg.received);
   }
-  exchange_->Apply(action);
-  RecordAction(*action);
   if (!msg.test) {
     decided_learning_steps_++;
     for (int id : msg.active) {
@@ -293,23 +344,20 @@ bool SimProcess::Impl::WaitForAction(Eigen::VectorXd* action) {
       }
     }
   }
-  return true;
 }
 
-void SimProcess::Impl::RecordAction(const Eigen::VectorXd& action) {
+void SimProcess::Impl::RecordAction(const Eigen::VectorXd& action, int64_t step,
+                                    bool test, bool safe, const char* source) {
   if (!actions_csv_) return;
-  const final_action_t& msg = exchange_->action();
-  std::vector<std::string> row = {std::to_string(msg.step),
-                                  msg.test ? "1" : "0",
-                                  msg.safe_action ? "1" : "0"};
+  std::vector<std::string> row = {std::to_string(step), test ? "1" : "0",
+                                  safe ? "1" : "0"};
   for (int i = 0; i < action.size(); ++i) row.push_back(FormatExact(action[i]));
+  if (source != nullptr) row.push_back(source);
   actions_csv_->WriteRow(row);
 }
 
-bool SimProcess::Impl::OnStep(const EpisodeStep& step,
-                              Eigen::VectorXd* action) {
+step_t SimProcess::Impl::MakeStep(const EpisodeStep& step) const {
   const EnvSpec& spec = env_->Spec();
-  if (step.has_transition && !step.test) tally_.learning_steps++;
   const Eigen::VectorXd state = env_->State();
   step_t msg{};
   msg.utime = WallMicros();
@@ -339,8 +387,12 @@ bool SimProcess::Impl::OnStep(const EpisodeStep& step,
   msg.observation.assign(step.observation->data(),
                          step.observation->data() + spec.encoded_dim);
   msg.state.assign(state.data(), state.data() + spec.state_dim);
+  return msg;
+}
+
+void SimProcess::Impl::PublishStep(const step_t& msg) {
   bus_->Publish(kStepChannel, msg);
-  if (!step.needs_action) {
+  if (!msg.needs_action) {
     // An episode end is not answered, so it cannot be repeated on demand:
     // send it again so that one lost datagram does not cost the learners
     // the episode's last transition (receivers drop the duplicates).
@@ -348,8 +400,127 @@ bool SimProcess::Impl::OnStep(const EpisodeStep& step,
   }
   exchange_->Sent(msg, MonotonicMicros());
   step_++;
+}
+
+bool SimProcess::Impl::OnStep(const EpisodeStep& step,
+                              Eigen::VectorXd* action) {
+  if (step.has_transition && !step.test) tally_.learning_steps++;
+  if (config_.realtime) return OnRealtimeStep(step, action);
+  PublishStep(MakeStep(step));
   if (!step.needs_action) return true;
   if (!WaitForAction(action)) return false;
+  if (step.has_transition) MaybeProgress(false);
+  return true;
+}
+
+void SimProcess::Impl::StartRealtime() {
+  // Before the bus starts its receive thread, so that it inherits the
+  // priority.
+  const std::string priority =
+      config_.realtime_priority
+          ? MakeProcessRealtime(kSimFifoPriority).what
+          : std::string("normal priority (run.realtime_priority = false)");
+  const int64_t period = WallPeriodUs(config_);
+  const int64_t deadline = WallActionDeadlineUs(config_);
+  std::fprintf(stderr,
+               "[sim] real time: a tick every %s ms (control period %s ms, "
+               "time scale %s), final actions due %s ms after the tick; tick "
+               "thread %s\n",
+               FormatShort(period * 1e-3).c_str(),
+               FormatShort(config_.control_period_ms).c_str(),
+               FormatShort(config_.time_scale).c_str(),
+               FormatShort(deadline * 1e-3).c_str(), priority.c_str());
+  ticks_ = std::make_unique<TickSchedule>(period, deadline);
+  const EnvSpec& spec = env_->Spec();
+  safe_action_ = Eigen::VectorXd::Zero(spec.action_dim)
+                     .cwiseMax(spec.action_min)
+                     .cwiseMin(spec.action_max);
+  held_action_ = safe_action_;
+  const size_t n = static_cast<size_t>(config_.num_members());
+  late_proposals_.assign(n, 0);
+  member_updates_.assign(n, 0);
+  member_owed_.assign(n, 0);
+}
+
+std::vector<MemberTiming> SimProcess::Impl::MemberTimings() const {
+  std::vector<MemberTiming> members(late_proposals_.size());
+  for (size_t m = 0; m < members.size(); ++m) {
+    members[m].late_proposals = late_proposals_[m];
+    members[m].updates = member_updates_[m];
+    members[m].owed_updates = member_owed_[m];
+  }
+  return members;
+}
+
+bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
+  while (!StopRequested()) {
+    int64_t now = MonotonicMicros();
+    if (const int64_t gap = stall_.Tick(now)) {
+      exchange_->Paused(gap);
+      members_.Paused(gap);
+    }
+    if (until_action && exchange_->arrived()) return true;
+    if (now >= until_us) return true;
+    if (members_.AllLost(now)) {
+      failure_ = "no member left: none has been alive for " +
+                 FormatShort(members_.absent_s(now), 3) +
+                 " s (the arbiter's view) at step " +
+                 std::to_string(exchange_->last_step().step);
+      return false;
+    }
+    if (exchange_->arbiter_silent_s(now) > config_.peer_timeout_s) {
+      failure_ = "arbiter lost: silent for " +
+                 FormatShort(exchange_->arbiter_silent_s(now), 3) +
+                 " s at step " + std::to_string(exchange_->last_step().step);
+      return false;
+    }
+    MaybeAnnounce();
+    now = MonotonicMicros();
+    bus_->HandleTimeoutUs(
+        std::min<int64_t>(until_us - now, int64_t{kPollMs} * 1000));
+  }
+  return false;
+}
+
+bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
+                                      Eigen::VectorXd* action) {
+  // The plant's clock: the step goes out at its tick, not when the last
+  // one was decided.
+  if (!ServeUntil(ticks_->NextDue(MonotonicMicros()), false)) return false;
+  if (!step.needs_action) {
+    // An episode end executes nothing: it goes out at once.
+    PublishStep(MakeStep(step));
+    return true;
+  }
+  const int64_t lateness = ticks_->Fire(MonotonicMicros());
+  step_t msg = MakeStep(step);
+  const bool test = msg.test;
+  PublishStep(msg);
+  const int64_t published_us = MonotonicMicros();
+  if (!ServeUntil(ticks_->deadline_us(), true)) return false;
+  ActionSource source;
+  int64_t latency_us = -1;
+  bool safe = false;
+  if (exchange_->arrived()) {
+    latency_us = MonotonicMicros() - published_us;
+    const final_action_t& decided = exchange_->action();
+    CountDecision(decided);
+    safe = decided.safe_action;
+    source = exchange_->Apply(action) == StepExchange::Applied::kGood
+                 ? ActionSource::kFinal
+                 : ActionSource::kSafe;
+  } else {
+    // Missed: the plant moves on with the action it already has; the
+    // late final action is never applied to this or a later step.
+    exchange_->Expire();
+    const bool first = step.episode_step == 0;
+    *action = first ? safe_action_ : held_action_;
+    source = first ? ActionSource::kSafe : ActionSource::kHeld;
+    safe = first;
+  }
+  held_action_ = *action;
+  realtime_->OnTick(msg.step, episode_, test, lateness, latency_us, source);
+  RecordAction(*action, msg.step, test, safe, ActionSourceName(source));
   if (step.has_transition) MaybeProgress(false);
   return true;
 }
@@ -362,6 +533,10 @@ bool SimProcess::Impl::RunOneEpisode(int64_t episode, bool test) {
   tally_.Add(test, outcome);
   const double wall_s = (MonotonicMicros() - start_us_) * 1e-6;
   results_->Write(episode, test, outcome, tally_, wall_s);
+  if (realtime_) {
+    realtime_->OnLateActions(exchange_->late_actions());
+    realtime_->EndEpisode(episode, test, MemberTimings(), ticks_->skipped());
+  }
   episode_result_t result{};
   result.utime = WallMicros();
   result.run_id = config_.run_id;
@@ -385,8 +560,15 @@ void SimProcess::Impl::MaybeProgress(bool force) {
   const int64_t period = tty ? 500'000 : 10'000'000;
   if (!force && now - last_progress_us_ < period) return;
   last_progress_us_ = now;
-  const std::string line =
+  std::string line =
       ProgressLine(tally_, config_.steps, (now - start_us_) * 1e-6);
+  if (realtime_) {
+    char text[96];
+    std::snprintf(text, sizeof(text), " | missed %lld | p99 latency %.2f ms",
+                  static_cast<long long>(realtime_->missed()),
+                  realtime_->RecentLatencyP99() * 1e-3);
+    line += text;
+  }
   if (tty) {
     std::fprintf(stderr, "\r%-110s", line.c_str());
   } else {
@@ -460,6 +642,10 @@ std::string SimProcess::Impl::PrintSummary() const {
                 static_cast<long long>(bus_->counters().foreign_run.load()),
                 static_cast<long long>(bus_->counters().publish_errors.load()));
   summary += text;
+  if (realtime_) {
+    summary += realtime_->Summary(MemberTimings(), ticks_->skipped(),
+                                  exchange_->late_actions());
+  }
   if (absence_->any()) {
     // Wherever they ran: members of other hosts too, which the launch
     // script on this host cannot watch.
@@ -486,8 +672,17 @@ int SimProcess::Impl::Run() {
                                 " is wider than the protocol allows");
   }
   active_count_.assign(static_cast<size_t>(config_.num_members()), 0);
+  // In real time a member is missing whenever it is late; it is absent
+  // only when missing for as long as the arbiter's heartbeat timeout.
+  const int64_t absent_after =
+      config_.realtime
+          ? std::max<int64_t>(config_.silent_steps,
+                              static_cast<int64_t>(std::ceil(
+                                  config_.heartbeat_timeout_ms * 1000 /
+                                  std::max<int64_t>(1, WallPeriodUs(config_)))))
+          : config_.silent_steps;
   absence_ = std::make_unique<MemberAbsence>(config_.num_members(),
-                                             config_.silent_steps);
+                                             static_cast<int>(absent_after));
   schedule_.learning_steps = config_.steps;
   schedule_.test_interval = config_.test_interval;
   schedule_.max_episodes = config_.max_episodes;
@@ -501,9 +696,14 @@ int SimProcess::Impl::Run() {
       config_.num_members(),
       MonotonicMicros() + static_cast<int64_t>(config_.start_timeout_s * 1e6));
 
+  if (config_.realtime) StartRealtime();
   bus_ = std::make_unique<LcmBus>(config_.lcm_url, config_.recv_buf_size);
   bus_->SetRunFilter(config_.run_id);
   PrepareRunFolder();
+  if (config_.realtime) {
+    realtime_ =
+        std::make_unique<RealtimeReport>(config_.out, config_.num_members());
+  }
   Subscribe();
   try {
     WaitForPeers();
@@ -516,6 +716,7 @@ int SimProcess::Impl::Run() {
 
   phase_ = run_announce_t::RUNNING;
   start_us_ = MonotonicMicros();
+  if (ticks_) ticks_->Start(start_us_);
   exchange_->HeardArbiter(MonotonicMicros());
   members_.Start(MonotonicMicros());
   MaybeAnnounce(true);

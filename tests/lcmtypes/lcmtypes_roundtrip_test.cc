@@ -171,6 +171,7 @@ TEST(LcmTypesRoundTripTest, ArbiterStatus) {
   m.safe_actions = 7;
   m.num_members = 2;
   m.live = {1, 0};
+  m.late = {0, 9};
   ExpectRoundTrip(m);
 }
 
