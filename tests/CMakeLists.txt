@@ -4,14 +4,16 @@ include(GoogleTest)
 find_package(GTest REQUIRED)
 
 # hbf_test(<name> SOURCES <files> LIBS <libs> [LABELS <labels>] [TIMEOUT <s>]
-#          [NETNS])
+#          [NETNS] [SERIAL])
 # Builds one gtest executable and registers every test in it with ctest.
 # NETNS runs each test (and the discovery) inside a private network namespace
 # (tests/tools/run_in_netns.sh): use it for every test that opens udpm
-# sockets or starts processes.
+# sockets or starts processes. SERIAL runs each test alone (RUN_SERIAL): a
+# real-time run whose figures must not share the machine with other tests.
 set(HBF_NETNS_WRAPPER "${CMAKE_CURRENT_SOURCE_DIR}/tools/run_in_netns.sh")
 function(hbf_test name)
-  cmake_parse_arguments(ARG "NETNS" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "NETNS;SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS"
+                        ${ARGN})
   if(NOT ARG_SOURCES)
     set(ARG_SOURCES "${name}.cc")
   endif()
@@ -27,9 +29,14 @@ function(hbf_test name)
   endif()
   target_compile_definitions(${name} PRIVATE
     HBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HBF_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+               RUN_SERIAL ${serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

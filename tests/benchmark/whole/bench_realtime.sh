@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Real-time benchmark (figures, not a test; docs/realtime.md), inside a
+# private network namespace: 16 training learners, real time, on this
+# machine, for at least 3000 steps after the warm-up:
+#   1. the pendulum good group at its 30 ms control period (time scale 1);
+#   2. the half-cheetah good group at its 50 ms control period (time scale 1);
+#   3. overload: the half-cheetah good group at time scale 3 (16.7 ms), where
+#      training cannot keep up: the control loop must still meet its targets
+#      while the achieved share of the updates falls, and the run says so.
+# For each: p99 tick lateness, p99 observation-to-action latency, missed
+# deadlines, and the achieved share of the configured updates (the worst
+# member and the mean), against the targets (p99 lateness < 0.5 ms, p99
+# latency < 3 ms, misses < 0.1 % of steps, share >= 95 %; in the overload
+# case the share is expected to fall).
+#
+#   tests/benchmark/whole/bench_realtime.sh [--steps N] [--build-dir DIR]
+#                                           [--only 1|2|3]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
+build="${HBF_BUILD_DIR:-$root/build}"
+steps=3000
+only=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps=$2; shift ;;
+    --build-dir) build=$2; shift ;;
+    --only) only=$2; shift ;;
+    -h|--help) awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0 ;;
+    *) echo "bench_realtime.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ -z "${HBF_IN_NETNS:-}" ]; then
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --build-dir "$build" ${only:+--only "$only"}
+fi
+export HBF_BUILD_DIR=$build
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+[ -n "${HBF_BENCH_KEEP:-}" ] && { trap - EXIT; echo "run folders kept in $out"; }
+
+# The figures of one run, from its ticks.csv (the steps after the warm-up)
+# and its summary (the members' achieved share of the updates).
+figures() {
+  local run=$1 warmup_step=$2
+  python3 - "$run" "$warmup_step" <<'PY'
+import csv, math, re, sys
+run, warmup = sys.argv[1], int(sys.argv[2])
+late, lat, missed, n = [], [], 0, 0
+with open(run + "/ticks.csv") as f:
+    for r in csv.DictReader(f):
+        if int(r["step"]) < warmup:
+            continue
+        n += 1
+        late.append(int(r["tick_late_us"]))
+        if int(r["latency_us"]) < 0:
+            missed += 1
+        else:
+            lat.append(int(r["latency_us"]))
+def q(x, p):
+    if not x:
+        return float("nan")
+    x = sorted(x)
+    return x[max(0, min(len(x), math.ceil(p * len(x))) - 1)]
+summary = open(run + "/summary.txt").read()
+shares = [float(s) for s in re.findall(r" (\d+)%", summary.split("per member:")[-1].splitlines()[0])]
+print(f"ticks after the warm-up {n}")
+print(f"p99 tick lateness {q(late, .99) / 1000:.3f} ms (max {max(late) / 1000:.3f} ms)  target < 0.5 ms: {'met' if q(late, .99) < 500 else 'MISSED'}")
+print(f"p99 observation-to-action latency {q(lat, .99) / 1000:.3f} ms (p50 {q(lat, .5) / 1000:.3f} ms)  target < 3 ms: {'met' if q(lat, .99) < 3000 else 'MISSED'}")
+print(f"missed deadlines {missed} ({100 * missed / max(1, n):.3f} %)  target < 0.1 %: {'met' if missed < 0.001 * n else 'MISSED'}")
+if shares:
+    print(f"achieved share of the configured updates: worst member {min(shares):.0f} %, mean {sum(shares) / len(shares):.1f} %  target >= 95 %: {'met' if min(shares) >= 95 else 'not met'}")
+for line in summary.splitlines():
+    if "could not keep up" in line:
+        print("the run says: " + line.replace("[sim] ", ""))
+PY
+}
+
+run_case() {
+  local name=$1 config=$2 scale=$3
+  local warmup
+  warmup=$("$build/sim/hbf-sim" --check --config "$config" | awk -F' = ' '$1 == "observation_steps" { print $2; exit }')
+  echo "== $name (time scale $scale, $steps steps after the $warmup-step warm-up)"
+  "$root/launch_scripts/run_local.sh" "$config" --run.mode realtime \
+    --run.time_scale "$scale" --run.steps $((warmup + steps)) \
+    --run.test_interval 0 --run.out "$out/$name" --run.progress false \
+    > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
+  grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
+  grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
+  figures "$out/$name" "$warmup"
+}
+
+case "$only" in ""|1) run_case pendulum_good "$root/configs/pendulum/good.ini" 1 ;; esac
+case "$only" in ""|2) run_case half_cheetah_good "$root/configs/half_cheetah/good.ini" 1 ;; esac
+case "$only" in ""|3) run_case half_cheetah_overload "$root/configs/half_cheetah/good.ini" 3 ;; esac

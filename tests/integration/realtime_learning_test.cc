@@ -1,0 +1,50 @@
+// Learning in real time, in a bounded budget: the reduced pendulum ensemble
+// of the lockstep learning test (learning_test.cc: 8 real learner
+// processes, DC-ED-DC, 30000 learning steps), now with the plant ticking on
+// the wall clock and the learners training in the background, must reach
+// the same threshold within the same number of steps: the mean of its last
+// 10 test returns beats -1000. The time scale (HBF_REALTIME_SCALE) is the
+// fastest at which the learners of this 2-core machine still achieve their
+// configured updates (docs/realtime.md gives the figures).
+
+#include <cstdio>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/integration/run_helpers.h"
+
+namespace hbf {
+namespace {
+
+using testing::Column;
+using testing::FreshDir;
+using testing::ReadCsv;
+using testing::ReadText;
+using testing::RunCommand;
+
+TEST(RealtimeLearningTest, ReducedPendulumEnsembleSwingsUpInRealTime) {
+  const std::string dir = FreshDir("realtime_learning");
+  const auto run = RunCommand(
+      "launch_scripts/run_local.sh configs/pendulum/reduced.ini "
+      "--run.seed 1 --run.steps 30000 --run.mode realtime --run.time_scale " +
+      std::string(HBF_REALTIME_SCALE) + " --run.out " + dir + "/run");
+  // 4: completed, but a member was absent for a while (said in the summary).
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 4) << run.output;
+  const std::vector<double> returns =
+      Column(ReadCsv(dir + "/run/results.csv"), "test_return");
+  ASSERT_GE(returns.size(), 10u);
+  const double mean =
+      std::accumulate(returns.end() - 10, returns.end(), 0.0) / 10;
+  const std::string summary = ReadText(dir + "/run/summary.txt");
+  std::printf(
+      "reduced pendulum ensemble in real time (time scale %s), 30000 "
+      "steps: mean of the last 10 test returns %.1f\n%s",
+      HBF_REALTIME_SCALE, mean, summary.c_str());
+  EXPECT_GT(mean, -1000.0) << ReadText(dir + "/run/results.csv") << summary;
+}
+
+}  // namespace
+}  // namespace hbf

@@ -1,0 +1,247 @@
+// Real-time runs (docs/realtime.md): real processes over real LCM, the plant
+// ticking on the wall clock at a time scale that fits the suite. What is
+// checked is what the run's files say: every executed action is its step's
+// final action or the held one, the figures are written and agree, a
+// stopped member is late while the plant keeps its rate, and a learner's
+// proposals do not wait for its training.
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/reliability/reliability_helpers.h"
+
+namespace hbf {
+namespace {
+
+using namespace hbf::testing;  // NOLINT(build/namespaces)
+
+using Rows = std::vector<std::vector<std::string>>;
+
+size_t Index(const Rows& rows, const std::string& name) {
+  for (size_t i = 0; i < rows[0].size(); ++i) {
+    if (rows[0][i] == name) return i;
+  }
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+double Median(std::vector<double> x) {
+  if (x.empty()) return NAN;
+  std::sort(x.begin(), x.end());
+  return x[x.size() / 2];
+}
+
+// 10 ms ticks (the pendulum's 30 ms at time scale 3), actions due 3.3 ms
+// after the tick.
+std::string Realtime() { return " --run.mode realtime --run.time_scale 3"; }
+
+// Every row of actions.csv against ticks.csv (same steps, same sources) and
+// the arbiter's final_actions.csv: a final action is that step's, a held
+// one the previous step's executed action, a safe one zero at an episode's
+// first step. Returns the number of steps that were not decided in time.
+int64_t CheckExecutedActions(const std::string& run) {
+  const Rows actions = ReadCsv(run + "/actions.csv");
+  const Rows ticks = ReadCsv(run + "/ticks.csv");
+  const Rows finals = ReadCsv(run + "/final_actions.csv");
+  EXPECT_GT(actions.size(), 100u);
+  EXPECT_EQ(actions.size(), ticks.size());
+  if (actions.size() != ticks.size() || actions.size() < 2) return -1;
+  std::map<std::string, std::string> final_of;  // step -> a0
+  for (size_t r = 1; r < finals.size(); ++r)
+    final_of[finals[r][0]] = finals[r][3];
+  const size_t source = Index(actions, "source");
+  const size_t latency = Index(ticks, "latency_us");
+  int64_t not_final = 0;
+  std::string last_episode, last_a0;
+  for (size_t r = 1; r < actions.size(); ++r) {
+    const std::vector<std::string>& a = actions[r];
+    const std::vector<std::string>& t = ticks[r];
+    EXPECT_EQ(a[0], t[0]) << "row " << r;
+    EXPECT_EQ(a[source], t[5]) << "step " << a[0];
+    const bool first = t[1] != last_episode;
+    if (a[source] == "final") {
+      EXPECT_TRUE(final_of.count(a[0])) << "step " << a[0] << " was decided";
+      EXPECT_EQ(a[3], final_of[a[0]]) << "step " << a[0];
+      EXPECT_GE(std::stol(t[latency]), 0) << "step " << a[0];
+    } else {
+      not_final++;
+      EXPECT_EQ(t[latency], "-1") << "step " << a[0];
+      if (a[source] == "held") {
+        EXPECT_FALSE(first) << "step " << a[0];
+        EXPECT_EQ(a[3], last_a0) << "step " << a[0] << " holds the last action";
+      } else {
+        EXPECT_EQ(a[source], "safe") << "step " << a[0];
+        EXPECT_TRUE(first) << "step " << a[0];
+        EXPECT_EQ(std::stod(a[3]), 0.0) << "step " << a[0];
+      }
+    }
+    last_episode = t[1];
+    last_a0 = a[3];
+  }
+  return not_final;
+}
+
+TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
+  const std::string dir = FreshDir("realtime_consistent");
+  const std::string run = dir + "/run";
+  // Member 1 is wide (256-256, 4 updates per step): its training takes a
+  // good part of each period, which its proposals must not wait for.
+  Background script(LaunchLocal() + SmallRun(4, 2000, 7891, 7891) + Realtime() +
+                        " --member.1.layer1 256 --member.1.layer2 256"
+                        " --run.out " +
+                        run,
+                    dir + "/script.txt");
+  const int code = script.Wait(200);
+  ASSERT_TRUE(code == 0 || code == 4) << script.Output();
+  for (const char* file : {"ticks.csv", "realtime.csv", "actions.csv",
+                           "final_actions.csv", "episodes.csv"}) {
+    ExpectWellFormedCsv(run + "/" + file);
+  }
+  const int64_t not_final = CheckExecutedActions(run);
+  const Rows episodes = ReadCsv(run + "/episodes.csv");
+  const Rows realtime = ReadCsv(run + "/realtime.csv");
+  ASSERT_EQ(realtime.size(), episodes.size());
+  double missed = 0, ticks = 0;
+  for (double m : Column(realtime, "missed")) missed += m;
+  for (double t : Column(realtime, "ticks")) ticks += t;
+  EXPECT_EQ(missed, not_final);
+  EXPECT_EQ(ticks, ReadCsv(run + "/ticks.csv").size() - 1);
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_TRUE(Contains(
+      summary, "real time: " + std::to_string(static_cast<int>(ticks)) +
+                   " ticks, " + std::to_string(static_cast<int>(missed)) +
+                   " missed deadlines"))
+      << summary;
+  EXPECT_TRUE(Contains(summary, "tick lateness: p50 ")) << summary;
+  EXPECT_TRUE(Contains(summary, "observation-to-action latency: p50 "));
+  EXPECT_TRUE(Contains(summary, "late proposals per member:"));
+  // The plant kept its clock: the run took about ticks × 10 ms.
+  const double wall_s = Column(episodes, "wall_s").back();
+  EXPECT_GT(wall_s, 0.95 * ticks * 0.010) << summary;
+  EXPECT_LT(wall_s, 1.15 * ticks * 0.010) << summary;
+  std::printf("real-time run: %.0f ticks in %.1f s, %.0f missed\n%s", ticks,
+              wall_s, missed, summary.c_str());
+
+  // The wide member's proposals came at once, while it trained: a typical
+  // proposal took less than a millisecond and less than the training one
+  // step owes it (updates per step × one update).
+  const Rows learner = ReadCsv(run + "/learner_01.csv");
+  std::vector<double> propose, training;
+  const std::vector<double> mean_us = Column(learner, "propose_us_mean");
+  const std::vector<double> per_step = Column(learner, "updates_per_step");
+  const std::vector<double> update_us = Column(learner, "update_us");
+  const std::vector<double> test = Column(learner, "test");
+  for (size_t i = 0; i < mean_us.size(); ++i) {
+    if (test[i] == 0 && per_step[i] > 0) {
+      propose.push_back(mean_us[i]);
+      training.push_back(per_step[i] * update_us[i]);
+    }
+  }
+  ASSERT_GE(propose.size(), 5u) << ReadText(run + "/learner_01.csv");
+  std::printf("member 1: proposal %.0f us, training %.0f us per step\n",
+              Median(propose), Median(training));
+  EXPECT_LT(Median(propose), 1000.0) << ReadText(run + "/learner_01.csv");
+  EXPECT_LT(Median(propose), Median(training))
+      << ReadText(run + "/learner_01.csv");
+}
+
+TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
+  const std::string dir = FreshDir("realtime_sigstop");
+  const std::string run = dir + "/run";
+  Background script(LaunchLocal() + SmallRun(4, 3000, 7892, 7892) + Realtime() +
+                        " --run.out " + run,
+                    dir + "/script.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 6; }, 90))
+      << script.Output();
+  const auto pids = FindProcesses({"hbf-learner", "--member 2", "7892"});
+  ASSERT_EQ(pids.size(), 1u);
+  const size_t ticks_before = ReadCsv(run + "/ticks.csv").size();
+  ASSERT_EQ(kill(pids[0], SIGSTOP), 0);
+  usleep(1'000'000);
+  ASSERT_EQ(kill(pids[0], SIGCONT), 0);
+  const int code = script.Wait(200);
+  // Stopped for about as long as the heartbeat timeout: it may count as
+  // absent (exit 4, "back"), never as lost for good.
+  ASSERT_TRUE(code == 0 || code == 4) << script.Output();
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_FALSE(Contains(summary, "until the end")) << summary;
+  // Its steps were decided without it...
+  const Rows arbiter = ReadCsv(run + "/arbiter.csv");
+  const size_t member = Index(arbiter, "member");
+  const size_t missing = Index(arbiter, "missing");
+  const size_t episode = Index(arbiter, "episode");
+  double missed_2 = 0, missed_others = 0, missed_2_at_end = 0;
+  const int last_episode = std::stoi(arbiter.back()[episode]);
+  for (size_t r = 1; r < arbiter.size(); ++r) {
+    const double m = std::stod(arbiter[r][missing]);
+    if (arbiter[r][member] == "2") {
+      missed_2 += m;
+      if (std::stoi(arbiter[r][episode]) >= last_episode - 2) {
+        missed_2_at_end += m;
+      }
+    } else {
+      missed_others += m;
+    }
+  }
+  EXPECT_GE(missed_2, 50) << "1 s of 10 ms ticks without member 2";
+  // ...and it came back: the last episodes had its proposals.
+  EXPECT_LE(missed_2_at_end, 3) << ReadText(run + "/arbiter.csv");
+  // The plant kept its rate meanwhile: no tick skipped, and the ticks of
+  // the second after the stop were on time (well within a period).
+  const Rows ticks = ReadCsv(run + "/ticks.csv");
+  std::vector<double> lateness;
+  for (size_t r = ticks_before; r < std::min(ticks.size(), ticks_before + 100);
+       ++r) {
+    lateness.push_back(std::stod(ticks[r][3]));
+  }
+  ASSERT_FALSE(lateness.empty());
+  EXPECT_LT(Median(lateness), 2000) << summary;
+  EXPECT_TRUE(Contains(summary, "0 ticks skipped")) << summary;
+  std::printf("member 2 missing %.0f member-steps, others %.0f\n%s", missed_2,
+              missed_others, summary.c_str());
+}
+
+TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
+  const std::string dir = FreshDir("realtime_arbiter_stop");
+  const std::string run = dir + "/run";
+  Background script(LaunchLocal() + SmallRun(4, 2000, 7893, 7893) + Realtime() +
+                        " --run.out " + run,
+                    dir + "/script.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 4; }, 90))
+      << script.Output();
+  const auto pids = FindProcesses({"hbf-arbiter", "7893"});
+  ASSERT_EQ(pids.size(), 1u);
+  // Twice 0.3 s without decisions (well below run.peer_timeout_s): the
+  // plant goes on with held actions, and the decisions the arbiter makes
+  // when it resumes come too late to be applied.
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(kill(pids[0], SIGSTOP), 0);
+    usleep(300'000);
+    ASSERT_EQ(kill(pids[0], SIGCONT), 0);
+    usleep(1'500'000);
+  }
+  const int code = script.Wait(200);
+  ASSERT_TRUE(code == 0 || code == 4) << script.Output();
+  const int64_t not_final = CheckExecutedActions(run);
+  EXPECT_GE(not_final, 40) << "2 × 0.3 s of 10 ms ticks";
+  const std::string summary = ReadText(run + "/summary.txt");
+  // The decisions of the stopped steps came, late, and were counted.
+  EXPECT_GE(NumberAfter(summary, "%), "), 1) << summary;
+  EXPECT_TRUE(Contains(summary, "0 ticks skipped")) << summary;
+  EXPECT_EQ(NumberAfter(summary, " ticks, "), not_final) << summary;
+  std::printf("%lld steps held or safe\n%s", static_cast<long long>(not_final),
+              summary.c_str());
+}
+
+}  // namespace
+}  // namespace hbf
