@@ -1,6 +1,7 @@
 # add_lcm_types(<name> PACKAGE <pkg> FILES <a_t.lcm> ...)
 #
-# Generates C++ headers (and Java classes plus <name>.jar when Java is found)
+# Generates C++ headers, Python modules (<build>/python/<pkg>/, for
+# python/hbf_log) and, when Java is found, Java classes plus <name>.jar, all
 # into the build tree. Enforces the project's conventions at configure time:
 # one struct per file, file name == struct name, every file in <pkg>.
 function(add_lcm_types name)
@@ -8,6 +9,8 @@ function(add_lcm_types name)
   set(gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
   set(hpps)
   set(javas)
+  set(pys)
+  set(pypath "${PROJECT_BINARY_DIR}/python")
   foreach(f ${ARG_FILES})
     get_filename_component(abs "${f}" ABSOLUTE)
     get_filename_component(type "${f}" NAME_WE)
@@ -27,16 +30,32 @@ function(add_lcm_types name)
     endif()
     set(hpp "${gen}/cpp/${ARG_PACKAGE}/${type}.hpp")
     set(java "${gen}/java/${ARG_PACKAGE}/${type}.java")
-    add_custom_command(OUTPUT "${hpp}" "${java}"
+    set(py "${pypath}/${ARG_PACKAGE}/${type}.py")
+    add_custom_command(OUTPUT "${hpp}" "${java}" "${py}"
       COMMAND "${LCM_GEN_EXECUTABLE}" --cpp --cpp-std c++11
-              --cpp-hpath "${gen}/cpp" --java --jpath "${gen}/java" "${abs}"
+              --cpp-hpath "${gen}/cpp" --java --jpath "${gen}/java"
+              --python --ppath "${pypath}" "${abs}"
       DEPENDS "${abs}"
       COMMENT "lcm-gen ${type}"
       VERBATIM)
     list(APPEND hpps "${hpp}")
     list(APPEND javas "${java}")
+    list(APPEND pys "${py}")
   endforeach()
-  add_custom_target(${name}_gen DEPENDS ${hpps})
+  # lcm-gen rewrites <pkg>/__init__.py for each file it is given, listing the
+  # types it has seen; one more run over all files lists every type.
+  set(py_init "${pypath}/${ARG_PACKAGE}/__init__.py")
+  set(abs_files)
+  foreach(f ${ARG_FILES})
+    get_filename_component(abs "${f}" ABSOLUTE)
+    list(APPEND abs_files "${abs}")
+  endforeach()
+  add_custom_command(OUTPUT "${py_init}"
+    COMMAND "${LCM_GEN_EXECUTABLE}" --python --ppath "${pypath}" ${abs_files}
+    DEPENDS ${abs_files} ${pys}
+    COMMENT "lcm-gen --python ${ARG_PACKAGE}/__init__.py"
+    VERBATIM)
+  add_custom_target(${name}_gen DEPENDS ${hpps} ${pys} "${py_init}")
   add_library(${name} INTERFACE)
   # SYSTEM: lcm-gen output is not held to our warning flags.
   target_include_directories(${name} SYSTEM INTERFACE "${gen}/cpp")
