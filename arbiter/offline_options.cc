@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <boost/program_options.hpp>
 
+#include "arbiter/lcm_log_events.h"
 #include "common/channels.h"
 
 namespace hbf {
@@ -21,6 +23,7 @@ const char kUsage[] =
     "         [--percentile X] [--select K] [--radius X] [--dcr-delta X]\n"
     "         [--action-min A,B,..] [--action-max A,B,..] [--members N]\n"
     "         [--run-id ID] [--online-presence] [--compare] [--output FILE]\n"
+    "       hbf-arbiter-offline --input FILE.lcmlog --count-channels\n"
     "Replays recorded proposals through an ensemble strategy and writes\n"
     "step,test,a0..,safe,active,ma_0.. per decided step (docs/strategies.md).\n"
     "Exit codes: 0 done, 1 --compare found a difference, 2 bad input.\n";
@@ -100,7 +103,30 @@ po::options_description MakeOptions(RawOptions* raw) {
   add("compare", po::bool_switch(&r.compare),
       "log mode: compare with the online HBF_ACTION, exit 1 on a "
       "difference");
+  add("count-channels", po::bool_switch(&o.count_channels),
+      "log mode: print 'CHANNEL EVENTS' for every channel of the log (its "
+      "whole events) and nothing else");
   return desc;
+}
+
+// Prints "CHANNEL EVENTS" per channel of the log at `path`, by name.
+int CountLogChannels(const std::string& path, std::ostream& out,
+                     std::ostream& err) {
+  std::map<std::string, int64_t> counts;
+  const LogExtent extent = ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
+    counts[e.channel]++;
+    return true;
+  });
+  if (extent.cut()) {
+    err << "hbf-arbiter-offline: warning: " << CutWarning(path, extent)
+        << "\n";
+  }
+  for (const auto& [channel, events] : counts) {
+    out << channel << ' ' << events << '\n';
+  }
+  err << "hbf-arbiter-offline: " << path << ": " << extent.events
+      << " events on " << counts.size() << " channels\n";
+  return 0;
 }
 
 std::string Usage() {
@@ -155,6 +181,13 @@ int RunOfflineTool(const std::vector<std::string>& args, std::ostream& err) {
     if (o.help) {
       err << Usage();
       return 0;
+    }
+    if (o.count_channels) {
+      if (o.format != "lcmlog") {
+        throw std::invalid_argument("--count-channels reads an LCM log, not "
+                                    "a CSV file");
+      }
+      return CountLogChannels(o.replay.input, std::cout, err);
     }
     if (o.format == "csv") return ReplayProposalCsv(o.replay, std::cout, err);
     return ReplayLcmLog(o.replay, std::cout, err);

@@ -12,6 +12,7 @@ namespace hbf {
 /// mode").
 struct OfflineToolOptions {
   bool help = false;
+  bool count_channels = false;  // log mode: count the events per channel
   std::string format;  // "csv" or "lcmlog"; from the extension if not given
   OfflineReplayOptions replay;
 };
