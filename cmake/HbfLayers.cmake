@@ -16,12 +16,14 @@ set(HBF_LAYER_hbf_run_config 2)
 set(HBF_LAYER_hbf_protocol 2)
 set(HBF_LAYER_hbf_joined_run 2)
 set(HBF_LAYER_hbf_run 2)
+set(HBF_LAYER_hbf_monitor 2)
 set(HBF_LAYER_hbf_sim_process 3)
 set(HBF_LAYER_hbf_learner_process 3)
 set(HBF_LAYER_hbf_arbiter_process 3)
 set(HBF_LAYER_hbf_single_trainer 3)
 set(HBF_LAYER_hbf_openloop 3)
 set(HBF_LAYER_hbf_arbiter_offline 3)
+set(HBF_LAYER_hbf_top_process 3)
 # Libraries that bring LCM in.
 set(HBF_LCM_LIBRARIES lcm::lcm hbf_bus hbf_lcmtypes)
 
@@ -51,7 +53,7 @@ function(hbf_check_layers)
   foreach(lib hbf_base hbf_envs hbf_learner hbf_arbiter hbf_experiment
           hbf_run_config hbf_protocol hbf_joined_run hbf_run hbf_sim_process
           hbf_learner_process hbf_arbiter_process hbf_single_trainer
-          hbf_openloop hbf_arbiter_offline)
+          hbf_openloop hbf_arbiter_offline hbf_monitor hbf_top_process)
     _hbf_link_closure(${lib} closure)
     foreach(dep IN LISTS closure)
       if(DEFINED HBF_LAYER_${dep} AND

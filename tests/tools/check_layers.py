@@ -6,6 +6,8 @@
 * common/'s hbf_base files include no LCM header.
 * The algorithm libraries (hbf_envs, hbf_learner, hbf_arbiter) include no
   LCM header, no message type, nothing of run/ and no process header.
+* The monitor's state and screen (hbf_monitor) know no bus and no
+  terminal: only hbf_top_process does.
 
   check_layers.py SOURCE_DIR
 """
@@ -29,6 +31,8 @@ NOT_ALGORITHMS = {
 # Files of common/ that form hbf_bus (or are mains linking it).
 COMMON_BUS = {"lcm_bus", "channel_filter", "logger_main",
               "checkpoint_request_main"}
+# Files of monitor/ that form hbf_monitor (message structs only, no bus).
+MONITOR_STATE = {"monitor_state", "screen"}
 
 
 def includes(path):
@@ -60,6 +64,15 @@ def main():
                     problems.append(f"{path.relative_to(root)}: includes "
                                     f"{inc}: algorithms do not know LCM or "
                                     "the protocol layer")
+    for path in sorted((root / "monitor").glob("*.[ch]*")):
+        if path.stem not in MONITOR_STATE:
+            continue
+        for inc in includes(path):
+            if (inc.startswith("lcm/") or inc == "common/lcm_bus.h" or
+                    inc.endswith("_process.h") or inc == "monitor/terminal.h"):
+                problems.append(f"{path.relative_to(root)}: includes {inc}: "
+                                "the monitor's state and screen know no bus "
+                                "and no terminal")
     for p in problems:
         print(p)
     if problems:
