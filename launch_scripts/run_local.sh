@@ -304,6 +304,17 @@ for i in "${!pids[@]}"; do
   fi
 done
 
+# The figures of the run (python/hbf-plot; docs/running.md, "Figures"),
+# for every run whose sim wrote its summary. A plot that fails is said (on
+# stderr and in summary.txt) but changes no exit code.
+if [ -f "$out/summary.txt" ]; then
+  if plot_output=$("$root/python/hbf-plot" "$out" 2>&1); then
+    echo "run_local.sh: figures: $(grep -a '^\[hbf-plot\] figures:' "$out/summary.txt" | tail -n 1 | sed 's/^\[hbf-plot\] figures: //; s|[^ ]*|'"$out"'/&|g')"
+  else
+    note "no figures: hbf-plot failed: $(tail -n 1 <<<"$plot_output")"
+  fi
+fi
+
 # A member or the arbiter stopped by a signal is a failure unless the whole
 # run was stopped (the sim ended with code 3).
 if [ "$sim_code" -ne 3 ] && [ "$sim_code" -ne 130 ]; then

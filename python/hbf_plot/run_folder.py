@@ -1,0 +1,84 @@
+"""Reading a run folder's CSV files for the figures."""
+
+import csv
+import math
+import os
+
+
+class NotARunError(ValueError):
+    """The folder is not an hbf run folder (or does not exist)."""
+
+
+class RunFolder:
+    """A run folder written by hbf-sim, hbf-arbiter and the learners
+    (docs/running.md, "The run folder")."""
+
+    # What every run folder holds from its start (hbf-sim writes them).
+    MARKERS = ("config.ini", "status", "episodes.csv")
+
+    def __init__(self, path):
+        """Raises NotARunError naming what is missing when `path` is not a
+        run folder."""
+        if not os.path.isdir(path):
+            raise NotARunError("%s is not a folder" % path)
+        missing = [m for m in self.MARKERS
+                   if not os.path.isfile(os.path.join(path, m))]
+        if missing:
+            raise NotARunError(
+                "%s is not an hbf run folder: it has no %s (a run folder "
+                "holds %s)" % (path, ", ".join(missing),
+                               ", ".join(self.MARKERS)))
+        self.path = path
+
+    def file(self, name):
+        """The path of `name` in the folder."""
+        return os.path.join(self.path, name)
+
+    def has(self, name):
+        """True when the folder holds the file `name`."""
+        return os.path.isfile(self.file(name))
+
+    def learner_files(self):
+        """(member, file name) of every learner_NN.csv, by member."""
+        found = []
+        for name in os.listdir(self.path):
+            if (name.startswith("learner_") and name.endswith(".csv") and
+                    name[8:-4].isdigit()):
+                found.append((int(name[8:-4]), name))
+        return sorted(found)
+
+    def table(self, name):
+        """The CSV file `name` as a dict column -> list of floats ("true"
+        and "false" read as 1 and 0). Raises ValueError naming the file,
+        the line and the cell for a cell that is not a finite number, and
+        for a row whose width differs from the header's."""
+        with open(self.file(name), newline="") as f:
+            rows = list(csv.reader(f))
+        if not rows:
+            raise ValueError("%s is empty (no header)" % self.file(name))
+        header = rows[0]
+        columns = {h: [] for h in header}
+        for line, row in enumerate(rows[1:], start=2):
+            if len(row) != len(header):
+                raise ValueError("%s line %d: %d cells, the header has %d"
+                                 % (self.file(name), line, len(row),
+                                    len(header)))
+            for h, cell in zip(header, row):
+                columns[h].append(_number(self.file(name), line, h, cell))
+        return columns
+
+
+def _number(path, line, column, cell):
+    if cell == "true":
+        return 1.0
+    if cell == "false":
+        return 0.0
+    try:
+        value = float(cell)
+    except ValueError:
+        raise ValueError("%s line %d, column %s: '%s' is not a number"
+                         % (path, line, column, cell)) from None
+    if not math.isfinite(value):
+        raise ValueError("%s line %d, column %s: '%s' is not finite"
+                         % (path, line, column, cell))
+    return value
