@@ -17,7 +17,8 @@ std::string EndText(const run_end_t& msg) {
   std::string text = msg.status == run_end_t::COMPLETED ? "completed"
                      : msg.status == run_end_t::STOPPED ? "stopped"
                                                         : "failed";
-  if (!msg.reason.empty() && msg.reason != text) text += ": " + msg.reason;
+  if (msg.reason.rfind(text, 0) == 0) return msg.reason;  // says it already
+  if (!msg.reason.empty()) text += ": " + msg.reason;
   return text;
 }
 
