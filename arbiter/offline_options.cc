@@ -118,8 +118,7 @@ int CountLogChannels(const std::string& path, std::ostream& out,
     return true;
   });
   if (extent.cut()) {
-    err << "hbf-arbiter-offline: warning: " << CutWarning(path, extent)
-        << "\n";
+    err << "hbf-arbiter-offline: warning: " << CutWarning(path, extent) << "\n";
   }
   for (const auto& [channel, events] : counts) {
     out << channel << ' ' << events << '\n';
@@ -184,8 +183,9 @@ int RunOfflineTool(const std::vector<std::string>& args, std::ostream& err) {
     }
     if (o.count_channels) {
       if (o.format != "lcmlog") {
-        throw std::invalid_argument("--count-channels reads an LCM log, not "
-                                    "a CSV file");
+        throw std::invalid_argument(
+            "--count-channels reads an LCM log, not "
+            "a CSV file");
       }
       return CountLogChannels(o.replay.input, std::cout, err);
     }
