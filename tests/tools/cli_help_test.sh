@@ -7,13 +7,16 @@
 #     naming the option (every launch script that parses options itself;
 #     quickstart.sh and test.sh hand their options to run_local.sh / ctest);
 #   * bench_decide and bench_member_updates: --help prints the usage and
-#     exits 0; a bad argument is an error naming it, exit 2.
+#     exits 0; a bad argument is an error naming it, exit 2;
+#   * hbf-top and python/hbf-plot: --help prints the usage and exits 0; a
+#     bad argument is an error naming it, exit 2.
 #
-#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES
+#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP
 set -u
-src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES}
+src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP}
 bench_decide=${2:?}
 bench_member_updates=${3:?}
+hbf_top=${4:?}
 failures=0
 out=$(mktemp) err=$(mktemp)
 trap 'rm -f "$out" "$err"' EXIT
@@ -80,8 +83,22 @@ for args in "--cores 0" "--cores 1.5" "--seconds abc" "--seconds 0" "--no-such-o
   run 2 "$bench_member_updates" $args && { [ -s "$err" ] || fail "bench_member_updates $args: no error message"; }
 done
 
+# hbf-top and hbf-plot.
+if run 0 "$hbf_top" --help; then
+  grep -q -- "--lcm-url" "$out" || fail "hbf-top --help does not list --lcm-url"
+fi
+run 2 "$hbf_top" --interval 0 && { grep -qF -- "--interval" "$err" || fail "hbf-top --interval 0: the error does not name --interval"; }
+run 2 "$hbf_top" --lcm-url && { grep -qF -- "lcm-url" "$err" || fail "hbf-top --lcm-url: the error does not name it"; }
+run 2 "$hbf_top" --no-such-option && { [ -s "$err" ] || fail "hbf-top --no-such-option: no error message"; }
+hbf_plot=$src/python/hbf-plot
+if run 0 "$hbf_plot" --help; then
+  grep -q "hbf-plot RUN_FOLDER" "$out" || fail "hbf-plot --help prints no usage"
+fi
+run 2 "$hbf_plot" && { grep -q "RUN_FOLDER\|run" "$err" || fail "hbf-plot without a folder: no usage on stderr"; }
+run 2 "$hbf_plot" some_run --no-such-option && { grep -qF -- "--no-such-option" "$err" || fail "hbf-plot --no-such-option: the error does not name it"; }
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1
 fi
-echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks)"
+echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks, hbf-top, hbf-plot)"
