@@ -33,7 +33,8 @@ packages=(
   iproute2 util-linux nftables procps
   clang-format
   xvfb xauth x11-utils
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-numpy
+  tmux
 )
 
 missing=()
