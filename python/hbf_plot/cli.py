@@ -41,9 +41,21 @@ def _note_in_summary(run, written):
                  if not l.startswith(SUMMARY_PREFIX)]
     lines.append("%s %s" % (SUMMARY_PREFIX, " ".join(written)))
     tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        os.replace(tmp, path)
+    except OSError:
+        _remove(tmp)
+        raise
+
+
+def _remove(path):
+    """Removes `path` if it is there (a file cut short)."""
+    try:
+        os.remove(path)
+    except OSError:
+        pass
 
 
 def main(argv=None):
@@ -65,7 +77,12 @@ def main(argv=None):
     import matplotlib.pyplot as plt
 
     out = args.out or run.path
-    os.makedirs(out, exist_ok=True)
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        print("hbf-plot: failed: cannot make the folder %s: %s"
+              % (out, e.strerror or e), file=sys.stderr)
+        return 1
     written, failed = [], []
     for fig_def in figures.FIGURES:
         absent = [n for n in fig_def.needs if not run.has(n)]
@@ -83,8 +100,15 @@ def main(argv=None):
                   file=sys.stderr)
             return 2
         path = os.path.join(out, fig_def.file)
-        fig.savefig(path, dpi=80)
-        plt.close(fig)
+        try:
+            fig.savefig(path, dpi=80)
+        except OSError as e:
+            _remove(path)
+            print("hbf-plot: failed: cannot write %s: %s"
+                  % (path, e.strerror or e), file=sys.stderr)
+            return 1
+        finally:
+            plt.close(fig)
         written.append(fig_def.file)
         print("hbf-plot: %s (%s)" % (path, fig_def.title))
     if not args.no_summary and written and out == run.path:
@@ -92,6 +116,7 @@ def main(argv=None):
             _note_in_summary(run, written)
         except OSError as e:
             print("hbf-plot: failed: cannot add the figures to %s: %s"
-                  % (run.file("summary.txt"), e), file=sys.stderr)
+                  % (run.file("summary.txt"), e.strerror or e),
+                  file=sys.stderr)
             return 1
     return 1 if failed else 0

@@ -104,6 +104,12 @@ class HbfPlotTest(unittest.TestCase):
         self.assertIn("has no arbiter.csv", done.stderr)
         self.assertIn("returns.png", done.stdout)
 
+    def test_a_figure_that_cannot_be_written_is_a_failure(self):
+        done = plot(self.run_dir, "--out", "/proc")
+        self.assertEqual(done.returncode, 1)
+        self.assertIn("hbf-plot: failed: cannot write /proc/returns.png",
+                      done.stderr)
+
 
 if __name__ == "__main__":
     unittest.main()
