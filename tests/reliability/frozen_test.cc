@@ -44,6 +44,32 @@ TEST(FrozenTest, AFrozenArbiterCountsNoLiveMemberMissing) {
   EXPECT_GE(SummaryValue(run + "/arbiter_summary.txt", "stalls"), 4);
 }
 
+TEST(FrozenTest, AWholeRunFrozenTogetherGoesOnWhereItStopped) {
+  // A suspended machine, or a debugger stopping the whole group: every
+  // process is stopped for longer than run.peer_timeout_s (5 s), the sim
+  // in the middle of waiting for an action. On resume each one's own gap
+  // is no one else's silence: the run goes on and completes.
+  const std::string dir = FreshDir("frozen_all");
+  const std::string run = dir + "/run";
+  Background script(
+      LaunchLocal() + SmallRun(2, 2500, 7883, 7883) + " --run.out " + run,
+      dir + "/script.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 3; }, 90))
+      << script.Output();
+  std::vector<pid_t> pids;
+  for (const char* name : {"hbf-sim", "hbf-arbiter", "hbf-learner"}) {
+    for (const pid_t pid : FindProcesses({name, "7883"})) pids.push_back(pid);
+  }
+  ASSERT_EQ(pids.size(), 4u);
+  for (const pid_t pid : pids) ASSERT_EQ(kill(pid, SIGSTOP), 0);
+  sleep(7);
+  for (const pid_t pid : pids) ASSERT_EQ(kill(pid, SIGCONT), 0);
+  const int code = script.Wait(180);
+  ASSERT_EQ(code, 0) << script.Output() << ReadText(run + "/logs/sim.log");
+  EXPECT_EQ(ReadText(run + "/status"), "completed\n");
+}
+
 TEST(FrozenTest, AFrozenLearnerCatchesUpAtOnce) {
   const std::string dir = FreshDir("frozen_learner");
   const std::string run = dir + "/run";
@@ -72,7 +98,8 @@ TEST(FrozenTest, AFrozenLearnerCatchesUpAtOnce) {
       [&] {
         const auto rows = ReadCsv(run + "/arbiter.csv");
         for (size_t r = rows_at_resume; r < rows.size(); ++r) {
-          if (rows[r].size() == 9 && rows[r][2] == "1" && rows[r][7] == "0") {
+          if (rows[r].size() == rows[0].size() && rows[r][2] == "1" &&
+              rows[r][7] == "0") {
             return true;
           }
         }
