@@ -79,7 +79,7 @@ class SimProcess::Impl : public EpisodeDriver {
   void RecordAction(const Eigen::VectorXd& action, int64_t step, bool test,
                     bool safe, const char* source);
 
-  // Real time (docs/realtime.md): the step at its tick, the action by the
+  // Real time (docs/real-time.md): the step at its tick, the action by the
   // deadline or the held one.
   void StartRealtime();
   bool OnRealtimeStep(const EpisodeStep& step, Eigen::VectorXd* action);
@@ -90,6 +90,9 @@ class SimProcess::Impl : public EpisodeDriver {
 
   // Housekeeping while waiting.
   void Poll(int timeout_ms);
+  // A gap in the sim's own loop (it was stopped or starved) is not the
+  // others' silence.
+  void CheckStall();
   void MaybeAnnounce(bool force = false);
   void MaybeProgress(bool force);
   void EndRun(const Outcome& outcome);
@@ -210,13 +213,17 @@ void SimProcess::Impl::Subscribe() {
       });
 }
 
-void SimProcess::Impl::Poll(int timeout_ms) {
+void SimProcess::Impl::CheckStall() {
   if (const int64_t gap = stall_.Tick(MonotonicMicros())) {
     // hbf-sim was stopped or starved: the arbiter's silence meanwhile is
     // not the arbiter's.
     exchange_->Paused(gap);
     members_.Paused(gap);
   }
+}
+
+void SimProcess::Impl::Poll(int timeout_ms) {
+  CheckStall();
   const BusCounters& c = bus_->counters();
   const PublishWatch::Report report = publish_watch_.Tick(
       MonotonicMicros(), c.published.load(), c.publish_errors.load());
@@ -236,6 +243,9 @@ void SimProcess::Impl::Poll(int timeout_ms) {
     }
     if (exchange_->arrived()) break;
   } while (MonotonicMicros() < until && !StopRequested());
+  // Stopped inside the wait (SIGSTOP): the gap must be known before the
+  // caller judges the arbiter's silence.
+  CheckStall();
 }
 
 void SimProcess::Impl::MaybeAnnounce(bool force) {
@@ -454,11 +464,8 @@ std::vector<MemberTiming> SimProcess::Impl::MemberTimings() const {
 
 bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
   while (!StopRequested()) {
+    CheckStall();
     int64_t now = MonotonicMicros();
-    if (const int64_t gap = stall_.Tick(now)) {
-      exchange_->Paused(gap);
-      members_.Paused(gap);
-    }
     if (until_action && exchange_->arrived()) return true;
     if (now >= until_us) return true;
     if (members_.AllLost(now)) {
