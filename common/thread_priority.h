@@ -4,7 +4,7 @@
 
 namespace hbf {
 
-/// Real-time priorities of hbf's control threads (docs/realtime.md,
+/// Real-time priorities of hbf's control threads (docs/real-time.md,
 /// "Scheduling"): the sim's tick thread above the arbiter above the
 /// learners' acting threads, all above every normal thread.
 constexpr int kSimFifoPriority = 30;

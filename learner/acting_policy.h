@@ -12,7 +12,7 @@ namespace hbf {
 
 /// A real-time learner's acting path: the actor's layout with its own
 /// workspace, run on the newest weights of a PolicySnapshot, so a proposal
-/// never waits for a minibatch update (docs/realtime.md, "Learners").
+/// never waits for a minibatch update (docs/real-time.md, "Learners").
 /// Allocates nothing per call. Used by one thread.
 class ActingPolicy {
  public:

@@ -25,7 +25,7 @@ struct Transition {
   bool absorbing = false;
 };
 
-/// A real-time learner's training (docs/realtime.md, "Learners"): a thread
+/// A real-time learner's training (docs/real-time.md, "Learners"): a thread
 /// of its own that stores the transitions handed to it and runs the
 /// minibatch updates they are owed, one at a time, at most at the
 /// configured replay ratio and as fast as the CPU allows, publishing the

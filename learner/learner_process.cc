@@ -53,7 +53,7 @@ constexpr int64_t kReadyPeriodUs = 1'000'000;
 // A main loop that did not come round for this long was stopped or starved.
 constexpr int64_t kStallUs = 250'000;
 // Real time: a trainer more than this many steps' worth of updates behind
-// drops the oldest owed updates (docs/realtime.md, "Learners").
+// drops the oldest owed updates (docs/real-time.md, "Learners").
 constexpr int64_t kBacklogSteps = 100;
 
 }  // namespace

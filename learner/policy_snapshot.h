@@ -8,7 +8,7 @@
 namespace hbf {
 
 /// The actor weights that a real-time learner acts with, handed from its
-/// training thread to its acting thread (docs/realtime.md, "Learners"). A
+/// training thread to its acting thread (docs/real-time.md, "Learners"). A
 /// triple buffer: the writer fills a buffer of its own and swaps it in
 /// whole, the reader takes the newest whole one; neither ever waits for the
 /// other, and the reader never sees a half-updated network. After

@@ -184,6 +184,8 @@ void MonitorState::OnArbiterStatus(const arbiter_status_t& msg,
   view_.arbiter_safe = msg.safe_actions;
   const size_t n = std::min(members_.size(), msg.live.size());
   for (size_t m = 0; m < n; ++m) members_[m].row.waited = msg.live[m] != 0;
+  const size_t k = std::min(members_.size(), msg.late.size());
+  for (size_t m = 0; m < k; ++m) members_[m].row.late = msg.late[m];
 }
 
 void MonitorState::OnEpisode(const episode_result_t& msg, int64_t now_us) {

@@ -33,6 +33,8 @@ struct MemberRow {
   int64_t missing = 0;    // decided steps seen without its proposal
   int64_t invalid = 0;    // decided steps seen with an invalid proposal
   int64_t nonfinite = 0;  // learner_status_t.nonfinite
+  int64_t late = 0;       // proposals after their step was decided
+                          // (arbiter_status_t.late, run total)
   bool diverged = false;  // non-finite values and its training stopped
 };
 

@@ -118,7 +118,7 @@ std::vector<std::string> DrawScreen(const MonitorView& v,
     lines.push_back("");
     lines.push_back(
         "member alive state      lat_us      score  share act upd/step  "
-        "replay missing invalid nonfin");
+        "replay missing invalid nonfin   late");
     for (const MemberRow& r : v.members) {
       std::string line = Pad(std::to_string(r.member), 6);
       line += Pad(r.alive ? "yes" : "NO", 6) + " ";
@@ -135,6 +135,7 @@ std::vector<std::string> DrawScreen(const MonitorView& v,
       line += Pad(std::to_string(r.missing), 8);
       line += Pad(std::to_string(r.invalid), 8);
       line += Pad(std::to_string(r.nonfinite), 7);
+      line += Pad(std::to_string(r.late), 7);
       if (r.diverged) line += " DIVERGED";
       if (r.heard && !r.waited && v.phase == MonitorView::Phase::kRunning) {
         line += " (not waited for)";

@@ -146,7 +146,7 @@ std::string RealtimeReport::Summary(const std::vector<MemberTiming>& members,
     std::snprintf(text, sizeof(text),
                   "[sim] the machine could not keep up with training: a "
                   "member achieved only %.0f%% of its configured updates "
-                  "(docs/realtime.md, \"An overloaded machine\")\n",
+                  "(docs/real-time.md, \"An overloaded machine\")\n",
                   100 * share_min);
     out += text;
   }

@@ -29,7 +29,7 @@ struct MemberTiming {
 };
 
 /// What a real-time run measures and where it writes it
-/// (docs/realtime.md, "What is measured"): ticks.csv (one row per tick:
+/// (docs/real-time.md, "What is measured"): ticks.csv (one row per tick:
 /// its lateness, the observation-to-action latency, where the executed
 /// action came from), realtime.csv (one row per episode: lateness and
 /// latency p50/p99/max, misses, late actions and proposals, achieved

@@ -94,7 +94,7 @@ std::vector<ConfigKey> RunConfigKeys() {
       ChoiceKey("run.mode", "lockstep", {"lockstep", "realtime"},
                 "lockstep: the plant waits for every decision "
                 "(bit-reproducible); realtime: it ticks on the wall clock "
-                "(docs/realtime.md)"),
+                "(docs/real-time.md)"),
       DoubleKey("run.control_period_ms", "", DoubleRange::Closed(1, 1e5),
                 "realtime: the control period in plant time, ms (empty = "
                 "the environment's control step)"),

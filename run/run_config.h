@@ -38,7 +38,7 @@ struct RunConfig {
   bool checkpoint_dir_set = false;  // learner.checkpoint_dir given explicitly
   bool progress = true;
   bool record_actions = false;  // actions.csv: every executed action
-  // Real time (docs/realtime.md): the plant ticks on the wall clock.
+  // Real time (docs/real-time.md): the plant ticks on the wall clock.
   bool realtime = false;          // run.mode = realtime
   double control_period_ms = 0;   // plant time; 0 = not known yet (the
                                   // environment's, filled in by hbf-sim)

@@ -4,7 +4,7 @@
 
 namespace hbf {
 
-/// hbf-sim's clock in real-time mode (docs/realtime.md, "The plant's
+/// hbf-sim's clock in real-time mode (docs/real-time.md, "The plant's
 /// clock"): tick k is due at origin + k × period on the monotonic clock, an
 /// absolute schedule that does not drift with the time each step takes;
 /// the final action of a tick must arrive by its due time + deadline.

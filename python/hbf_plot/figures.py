@@ -48,6 +48,8 @@ def _members_table(run):
                  "invalid"):
         columns[name] = np.zeros(shape)
     totals = {"missing": np.zeros(shape[1]), "invalid": np.zeros(shape[1])}
+    if "late" in a:  # arbiter.csv of runs since real time came
+        totals["late"] = np.zeros(shape[1])
     for r in range(len(a["episode"])):
         m = int(a["member"][r])
         for name in totals:
@@ -171,6 +173,9 @@ def draw_members(run, plt):
                label="missing (late or lost)")
     bottom.bar(members, totals["invalid"], 0.6, bottom=totals["missing"],
                label="invalid (NaN, inf, width)")
+    if "late" in totals and totals["late"].sum() > 0:
+        bottom.plot(members, totals["late"], "k_", markersize=14,
+                    label="late (came after the decision)")
     bottom.set_ylabel("proposals")
     bottom.set_xlabel("member")
     bottom.set_title("Proposals the arbiter could not use")
@@ -180,3 +185,56 @@ def draw_members(run, plt):
         bottom.set_ylim(0, 1)
     fig.tight_layout()
     return fig
+
+
+@figure("realtime.png", needs=("ticks.csv", "config.ini"), required=False)
+def draw_realtime(run, plt):
+    """Real time: the latency distribution and the missed deadlines."""
+    t = run.table("ticks.csv", text=("source",))
+    step = np.array(t["step"])
+    late = np.array(t["tick_late_us"]) / 1000.0
+    latency = np.array(t["latency_us"]) / 1000.0
+    missed = latency < 0
+    deadline = _config_number(run, "action_deadline_ms") / \
+        _config_number(run, "time_scale", 1.0)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    if len(step) == 0:
+        _no_data(left, "ticks")
+        _no_data(right, "ticks")
+        return fig
+    top = max(latency.max(initial=0), late.max(initial=0), deadline or 0)
+    bins = np.linspace(0, top * 1.05 + 1e-3, 60)
+    left.hist(latency[~missed], bins=bins, alpha=0.7,
+              label="observation to action")
+    left.hist(late, bins=bins, alpha=0.7, label="tick lateness")
+    if deadline:
+        left.axvline(deadline, color="red", linestyle="--",
+                     label="action deadline (%.3g ms)" % deadline)
+    left.set_yscale("log")
+    left.set_xlabel("ms (wall clock)")
+    left.set_ylabel("ticks")
+    left.set_title("Latency of %d ticks" % len(step))
+    left.legend(fontsize="small")
+    right.plot(step, np.cumsum(missed), label="missed deadlines")
+    right.set_xlabel("step")
+    right.set_ylabel("missed deadlines, cumulative")
+    right.set_title("%d missed (%.3f %%)" % (missed.sum(),
+                                             100.0 * missed.mean()))
+    if missed.sum() == 0:
+        right.set_ylim(0, 1)
+    fig.tight_layout()
+    return fig
+
+
+def _config_number(run, key, default=0.0):
+    """The value of `key` in the run's config.ini ("" and absent give
+    `default`)."""
+    with open(run.file("config.ini")) as f:
+        for line in f:
+            name, _, value = line.partition("=")
+            if name.strip() == key and value.strip():
+                try:
+                    return float(value)
+                except ValueError:
+                    return default
+    return default

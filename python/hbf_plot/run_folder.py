@@ -47,11 +47,12 @@ class RunFolder:
                 found.append((int(name[8:-4]), name))
         return sorted(found)
 
-    def table(self, name):
+    def table(self, name, text=()):
         """The CSV file `name` as a dict column -> list of floats ("true"
-        and "false" read as 1 and 0). Raises ValueError naming the file,
-        the line and the cell for a cell that is not a finite number, and
-        for a row whose width differs from the header's."""
+        and "false" read as 1 and 0; the columns named in `text` are kept
+        as strings). Raises ValueError naming the file, the line and the
+        cell for a cell that is not a finite number, and for a row whose
+        width differs from the header's."""
         with open(self.file(name), newline="") as f:
             rows = list(csv.reader(f))
         if not rows:
@@ -64,7 +65,8 @@ class RunFolder:
                                  % (self.file(name), line, len(row),
                                     len(header)))
             for h, cell in zip(header, row):
-                columns[h].append(_number(self.file(name), line, h, cell))
+                columns[h].append(cell if h in text else
+                                  _number(self.file(name), line, h, cell))
         return columns
 
 

@@ -5,7 +5,7 @@
 // the same threshold within the same number of steps: the mean of its last
 // 10 test returns beats -1000. The time scale (HBF_REALTIME_SCALE) is the
 // fastest at which the learners of this 2-core machine still achieve their
-// configured updates (docs/realtime.md gives the figures).
+// configured updates (docs/real-time.md gives the figures).
 
 #include <cstdio>
 #include <numeric>

@@ -1,4 +1,4 @@
-// Real-time runs (docs/realtime.md): real processes over real LCM, the plant
+// Real-time runs (docs/real-time.md): real processes over real LCM, the plant
 // ticking on the wall clock at a time scale that fits the suite. What is
 // checked is what the run's files say: every executed action is its step's
 // final action or the held one, the figures are written and agree, a
@@ -123,6 +123,10 @@ TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
   EXPECT_TRUE(Contains(summary, "tick lateness: p50 ")) << summary;
   EXPECT_TRUE(Contains(summary, "observation-to-action latency: p50 "));
   EXPECT_TRUE(Contains(summary, "late proposals per member:"));
+  // run_local.sh drew the real-time figure with the others.
+  const std::string png = ReadText(run + "/realtime.png");
+  EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n") << "realtime.png";
+  EXPECT_TRUE(Contains(summary, "realtime.png")) << summary;
   // The plant kept its clock: the run took about ticks × 10 ms.
   const double wall_s = Column(episodes, "wall_s").back();
   EXPECT_GT(wall_s, 0.95 * ticks * 0.010) << summary;

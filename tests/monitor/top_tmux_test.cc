@@ -144,17 +144,18 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
       << screen;
   const auto rows = MemberLines(screen);
   ASSERT_EQ(rows.size(), 4u) << screen;
-  std::map<int, double> missing;
+  std::map<int, double> missing, late;
   const auto arbiter = ReadCsv(run + "/arbiter.csv");
   for (size_t r = 1; r < arbiter.size(); ++r) {
     missing[std::stoi(arbiter[r][2])] += std::stod(arbiter[r][7]);
+    late[std::stoi(arbiter[r][2])] += std::stod(arbiter[r][9]);
   }
   EXPECT_GT(missing[1], 0);
   for (const auto& [member, row] : rows) {
     // member alive state lat_us score share [*] upd/step replay missing
-    // invalid nonfin: the share is the cell with '%', missing the third
-    // cell from the end (the active mark '*' may be absent).
-    ASSERT_GE(row.size(), 11u) << screen;
+    // invalid nonfin late: the share is the cell with '%', missing the
+    // fourth cell from the end (the active mark '*' may be absent).
+    ASSERT_GE(row.size(), 12u) << screen;
     std::string share;
     for (const std::string& cell : row) {
       if (!cell.empty() && cell.back() == '%') share = cell;
@@ -167,7 +168,10 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
     EXPECT_NEAR(std::stod(share), expected, 0.051)
         << "member " << member << "\n"
         << screen;
-    EXPECT_EQ(std::stod(row[row.size() - 3]), missing[member])
+    EXPECT_EQ(std::stod(row[row.size() - 4]), missing[member])
+        << "member " << member << "\n"
+        << screen;
+    EXPECT_EQ(std::stod(row.back()), late[member])
         << "member " << member << "\n"
         << screen;
   }

@@ -71,7 +71,7 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
   ASSERT_EQ(rows.size(), 1u + kEpisodes * 4);
   std::vector<double> missing2;
   for (size_t r = 1; r < rows.size(); ++r) {
-    ASSERT_EQ(rows[r].size(), 9u);
+    ASSERT_EQ(rows[r].size(), rows[0].size());
     const double missing = std::stod(rows[r][7]);
     if (rows[r][2] == "2") {
       missing2.push_back(missing);

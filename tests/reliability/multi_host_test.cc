@@ -88,6 +88,42 @@ void CountAnnouncements(const TestHosts& hosts, const std::string& url,
   *remote = NumberAfter(in_h2.Output(), "received ");
 }
 
+TEST(MultiHostTest, ARealtimeRunAcrossHostsHearsTheRemoteMembersInTime) {
+  const std::string dir = FreshDir("multihost_realtime");
+  TestHosts hosts(2, 13);
+  ASSERT_TRUE(hosts.ok());
+  const std::string url = std::string(kGroup) + "7813?ttl=1";
+  Background h2(hosts.In(2,
+                         "launch_scripts/run_members.sh --members 2-3 "
+                         "--lcm-url '" +
+                             url + "' --run-id 813 --out " + dir + "/h2"),
+                dir + "/h2.txt");
+  const auto run = RunCommand(hosts.In(
+      1, LaunchLocal() + SmallRun(4, 1000, 7813, 813) +
+             " --run.mode realtime --run.time_scale 3"
+             " --run.start_timeout_s 120 --ttl 1 --members 0-1 --run.out " +
+             dir + "/run"));
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 4) << run.output;
+  EXPECT_EQ(h2.Wait(60), 0) << h2.Output();
+  // The remote members answered in time, as the local ones did: hardly a
+  // decided step without them.
+  const auto arbiter = ReadCsv(dir + "/run/arbiter.csv");
+  double remote_missing = 0, steps = 0;
+  for (size_t r = 1; r < arbiter.size(); ++r) {
+    if (arbiter[r][2] == "2" || arbiter[r][2] == "3") {
+      remote_missing += std::stod(arbiter[r][7]);
+      steps += std::stod(arbiter[r][3]);
+    }
+  }
+  EXPECT_GT(steps, 2000);
+  EXPECT_LT(remote_missing, 0.02 * steps) << ReadText(dir + "/run/arbiter.csv");
+  EXPECT_GT(ReadCsv(dir + "/h2/learner_03.csv").size(), 5u);
+  EXPECT_TRUE(Contains(ReadText(dir + "/run/summary.txt"), "real time: "));
+  EXPECT_TRUE(Contains(ReadText(dir + "/h2/logs/learner_02.log"),
+                       "[learner 2] real time: "))
+      << h2.Output();
+}
+
 TEST(MultiHostTest, TtlZeroStaysOnTheHostTtlOneReachesTheOthers) {
   const std::string dir = FreshDir("ttl");
   TestHosts hosts(2, 12);

@@ -45,7 +45,8 @@ double MissingAtTheEnd(const std::string& run, int member, int episodes) {
   const auto rows = ReadCsv(run + "/arbiter.csv");
   std::vector<double> missing;
   for (size_t r = 1; r < rows.size(); ++r) {
-    if (rows[r].size() == 9 && rows[r][2] == std::to_string(member)) {
+    if (rows[r].size() == rows[0].size() &&
+        rows[r][2] == std::to_string(member)) {
       missing.push_back(std::stod(rows[r][7]));
     }
   }

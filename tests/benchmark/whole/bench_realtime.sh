@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Real-time benchmark (figures, not a test; docs/realtime.md), inside a
+# Real-time benchmark (figures, not a test; docs/real-time.md), inside a
 # private network namespace: 16 training learners, real time, on this
 # machine, for at least 3000 steps after the warm-up:
 #   1. the pendulum good group at its 30 ms control period (time scale 1);
