@@ -7,6 +7,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "hbf/wire_rules.hpp"
+
 namespace hbf {
 
 /// How much of an LCM log file was read as whole events.
@@ -37,16 +39,19 @@ std::string CutWarning(const std::string& path, const LogExtent& extent);
 /// True for the channel of a member's proposals (HBF_PROPOSAL_NN).
 bool IsProposalChannel(const std::string& channel);
 
-/// Decodes `event` of the log at `path` into `msg`. Throws
-/// std::runtime_error naming the file, the event and the type when the
-/// payload does not decode.
+/// Decodes `event` of the log at `path` into `msg`, its lengths checked
+/// before anything is allocated (common/wire_check.h). Throws
+/// std::runtime_error naming the file, the event, the type and what is
+/// wrong when the payload does not decode.
 template <typename Message>
 void DecodeLogEvent(const std::string& path, const lcm::LogEvent& event,
                     Message* msg) {
-  if (msg->decode(event.data, 0, event.datalen) < 0) {
+  const WireVerdict verdict = CheckedDecode(event.data, event.datalen, msg);
+  if (!verdict.ok()) {
     throw std::runtime_error(
         path + ": event " + std::to_string(event.eventnum) + " on " +
-        event.channel + ": cannot decode as " + Message::getTypeName());
+        event.channel + ": cannot decode as " + Message::getTypeName() + " (" +
+        DescribeVerdict(WireRules<Message>::Layout(), verdict) + ")");
   }
 }
 

@@ -44,6 +44,10 @@ set_target_properties(lcm::lcm PROPERTIES
   IMPORTED_LOCATION "${LCM_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${LCM_INCLUDE_DIR}")
 
+# Python 3 generates the wire layouts of the message types
+# (tools/lcm_wire_rules.py, cmake/LcmTypes.cmake).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
 # Java is only needed for the types jar that lcm-spy uses to decode.
 find_package(Java 11 COMPONENTS Development)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)

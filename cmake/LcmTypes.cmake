@@ -1,7 +1,8 @@
 # add_lcm_types(<name> PACKAGE <pkg> FILES <a_t.lcm> ...)
 #
 # Generates C++ headers (and Java classes plus <name>.jar when Java is found)
-# into the build tree. Enforces the project's conventions at configure time:
+# into the build tree, and <pkg>/wire_rules.hpp, the wire layout of every
+# type for the bounded check before decoding (common/wire_check.h). Enforces the project's conventions at configure time:
 # one struct per file, file name == struct name, every file in <pkg>.
 function(add_lcm_types name)
   cmake_parse_arguments(ARG "" "PACKAGE" "FILES" ${ARGN})
@@ -36,7 +37,16 @@ function(add_lcm_types name)
     list(APPEND hpps "${hpp}")
     list(APPEND javas "${java}")
   endforeach()
-  add_custom_target(${name}_gen DEPENDS ${hpps})
+  # The bounded check of every type (common/wire_check.h): the wire layouts,
+  # generated from the same .lcm files (tools/lcm_wire_rules.py).
+  set(rules "${gen}/cpp/${ARG_PACKAGE}/wire_rules.hpp")
+  set(rules_tool "${PROJECT_SOURCE_DIR}/tools/lcm_wire_rules.py")
+  add_custom_command(OUTPUT "${rules}"
+    COMMAND "${Python3_EXECUTABLE}" "${rules_tool}" "${rules}" ${ARG_FILES}
+    DEPENDS "${rules_tool}" ${ARG_FILES}
+    COMMENT "lcm_wire_rules.py ${ARG_PACKAGE}/wire_rules.hpp"
+    VERBATIM)
+  add_custom_target(${name}_gen DEPENDS ${hpps} "${rules}")
   add_library(${name} INTERFACE)
   # SYSTEM: lcm-gen output is not held to our warning flags.
   target_include_directories(${name} SYSTEM INTERFACE "${gen}/cpp")

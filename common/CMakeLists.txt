@@ -1,7 +1,8 @@
 # common/: what every part of hbf shares, in two libraries so that the build
 # itself keeps LCM out of the algorithms (docs/architecture.md):
 #   hbf_base  files, CSV, settings, signals, sequence counting, LCM URL
-#             checks; header-only random numbers, clocks and checks. No LCM.
+#             checks, the bounded check of encoded messages (wire_check);
+#             header-only random numbers, clocks and checks. No LCM.
 #   hbf_bus   LcmBus and its kernel-side channel filter. Links LCM.
 execute_process(COMMAND git rev-parse --short HEAD
                 WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
@@ -19,7 +20,8 @@ add_library(hbf_base STATIC
   number_parse.cc
   sequence_tracker.cc
   settings.cc
-  signals.cc)
+  signals.cc
+  wire_check.cc)
 target_include_directories(hbf_base PUBLIC "${PROJECT_BINARY_DIR}/generated")
 target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
                       Threads::Threads)
@@ -27,7 +29,9 @@ target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
 add_library(hbf_bus STATIC
   channel_filter.cc
   lcm_bus.cc)
-target_link_libraries(hbf_bus PUBLIC hbf_base lcm::lcm)
+# The bus checks every message against its generated wire layout
+# (hbf/wire_rules.hpp of hbf_lcmtypes) before it decodes it.
+target_link_libraries(hbf_bus PUBLIC hbf_base hbf_lcmtypes lcm::lcm)
 
 # hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
 add_executable(hbf-logger logger_main.cc)

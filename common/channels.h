@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 namespace hbf {
 
@@ -23,6 +25,22 @@ inline constexpr const char* kLearnerStatusChannelPattern =
 inline constexpr int kMaxMembers = 64;
 inline constexpr int kMaxActionDim = 64;
 inline constexpr int kMaxObservationDim = 256;
+/// Largest raw environment state width a step may carry.
+inline constexpr int kMaxStateDim = 256;
+
+/// The largest value the protocol accepts in the length field
+/// `length_field` of any message type (the arrays it sizes are bounded by
+/// it before anything is decoded, common/wire_check.h); 0 for a name that
+/// sizes no array. Every array of lcmtypes/*.lcm must be sized by a field
+/// named here: the generated hbf/wire_rules.hpp does not compile otherwise.
+constexpr int64_t MaxArrayLength(std::string_view length_field) {
+  if (length_field == "observation_dim") return kMaxObservationDim;
+  if (length_field == "state_dim") return kMaxStateDim;
+  if (length_field == "action_dim") return kMaxActionDim;
+  if (length_field == "num_members") return kMaxMembers;
+  if (length_field == "num_active") return kMaxMembers;
+  return 0;
+}
 
 inline std::string ProposalChannel(int member) {
   char name[32];

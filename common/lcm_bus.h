@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 
 #include "common/channel_filter.h"
 #include "common/lcm_url.h"
+#include "common/wire_check.h"
+#include "hbf/wire_rules.hpp"
 
 namespace hbf {
 
@@ -20,8 +23,11 @@ namespace hbf {
 struct BusCounters {
   std::atomic<int64_t> delivered{0};       // decoded and handed to a handler
   std::atomic<int64_t> decode_errors{0};   // undecodable datagrams (bad
-                                           // fingerprint, truncated, garbage)
-  std::atomic<int64_t> foreign_run{0};     // decoded, but for another run
+                                           // fingerprint, truncated, garbage,
+                                           // a length beyond the data or
+                                           // above the protocol's limit)
+  std::atomic<int64_t> foreign_run{0};     // for another run (dropped before
+                                           // decoding)
   std::atomic<int64_t> published{0};       // messages handed to the network
   std::atomic<int64_t> publish_errors{0};  // messages that could not be
                                            // (e.g. no multicast route)
@@ -34,8 +40,11 @@ struct BusCounters {
 /// * Subscriptions never drop silently: their queues are unbounded
 ///   (LCM 1.3.1's default keeps about 30 messages and drops the newest).
 /// * Decoding happens here, so undecodable datagrams are counted instead of
-///   only printed by LCM.
-/// * With a run filter set, messages of other runs are counted and dropped.
+///   only printed by LCM. Every message is checked on its raw bytes against
+///   its type's wire layout first (common/wire_check.h): no length field
+///   makes the bus allocate more than the datagram it received.
+/// * With a run filter set, messages of other runs are counted and dropped,
+///   from the run id at its fixed offset, before they are decoded.
 /// * An exception thrown by a handler (e.g. a file that cannot be written)
 ///   never unwinds through LCM's C code: the bus catches it, hands the rest
 ///   of that message to no other handler, and rethrows it from the
@@ -115,6 +124,11 @@ class LcmBus {
 
   const BusCounters& counters() const { return counters_; }
 
+  /// Why the last undecodable message was refused (DescribeVerdict(), with
+  /// its channel); "" when none was. Read it from the thread that calls
+  /// Handle*().
+  const std::string& last_decode_error() const { return last_decode_error_; }
+
   /// Whether the kernel drops datagrams of unsubscribed channels before they
   /// wake this process (common/channel_filter.h): true for udpm buses whose
   /// subscriptions are all literal names or `PREFIX.*`, unless the
@@ -160,22 +174,37 @@ class LcmBus {
           filter_run(filter) {}
     void OnRaw(const lcm::ReceiveBuffer* buffer,
                const std::string& channel) override {
-      Msg msg;
       const int64_t size = buffer->data_size;
-      bool decoded = false;
-      try {
-        // lcm-gen's decoder sizes an array from its length field before it
-        // checks the buffer: a negative length throws std::length_error.
-        decoded = size <= INT32_MAX &&
-                  msg.decode(buffer->data, 0, static_cast<int>(size)) >= 0;
-      } catch (const std::exception&) {
-        decoded = false;
+      const auto* bytes = static_cast<const uint8_t*>(buffer->data);
+      const WireLayout& layout = WireRules<Msg>::Layout();
+      const int64_t filter = bus->run_filter_.load();
+      // Another run's message is dropped before anything is decoded.
+      if (filter_run && filter != 0) {
+        const std::optional<int64_t> run_id = PeekRunId(layout, bytes, size);
+        if (run_id && *run_id != filter) {
+          bus->counters_.foreign_run++;
+          return;
+        }
       }
-      if (!decoded) {
+      // lcm-gen's decoder sizes an array from its length field before it
+      // checks the buffer: the lengths are checked on the raw bytes first.
+      WireVerdict verdict = CheckWire(layout, bytes, size);
+      Msg msg;
+      if (verdict.ok()) {
+        try {
+          if (msg.decode(buffer->data, 0, static_cast<int>(size)) < 0) {
+            verdict.problem = WireProblem::kTruncated;
+          }
+        } catch (const std::exception&) {
+          verdict.problem = WireProblem::kTruncated;
+        }
+      }
+      if (!verdict.ok()) {
         bus->counters_.decode_errors++;
+        bus->last_decode_error_ =
+            channel + ": " + DescribeVerdict(layout, verdict);
         return;
       }
-      const int64_t filter = bus->run_filter_.load();
       if (filter_run && filter != 0 && msg.run_id != filter) {
         bus->counters_.foreign_run++;
         return;
@@ -210,6 +239,7 @@ class LcmBus {
   std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
   std::exception_ptr handler_error_;  // thrown by a handler, not yet rethrown
+  std::string last_decode_error_;     // see last_decode_error()
   std::atomic<int64_t> run_filter_{0};
   std::mutex publish_mutex_;
   BusCounters counters_;

@@ -11,6 +11,8 @@
 #include "common/sequence_tracker.h"
 #include "hbf/proposal_t.hpp"
 #include "hbf/run_announce_t.hpp"
+#include "hbf/step_t.hpp"
+#include "tests/common/wire_samples.h"
 
 namespace hbf {
 namespace {
@@ -101,6 +103,46 @@ TEST(LcmBusTest, GarbageDatagramIsCountedNotFatal) {
   Drain(&bus);
   EXPECT_EQ(count, 1);
   EXPECT_EQ(bus.counters().decode_errors, 1);
+}
+
+// The attack of issue 17: a 60-byte step_t whose observation_dim says 2^28.
+// Of this run it is undecodable (refused on its raw bytes, before lcm-gen's
+// decoder could allocate a gigabyte); of another run it is foreign, dropped
+// before any decoding. Real steps still arrive.
+TEST(LcmBusTest, ForgedLengthsAreRefusedBeforeDecoding) {
+  LcmBus bus("memq://");
+  bus.SetRunFilter(42);
+  int count = 0;
+  bus.Subscribe<step_t>(kStepChannel,
+                        [&](const step_t&, const std::string&) { ++count; });
+  const WireLayout& layout = WireRules<step_t>::Layout();
+  Rng rng(3);
+  int dim = -1;
+  for (size_t i = 0; i < layout.num_fields; ++i) {
+    if (std::string(layout.fields[i].name) == "observation_dim") {
+      dim = static_cast<int>(i);
+    }
+  }
+  ASSERT_GE(dim, 0);
+  for (const int64_t run : {42, 43}) {
+    for (const int64_t length :
+         {int64_t{1} << 28, int64_t{INT32_MAX}, int64_t{-1}}) {
+      const std::vector<uint8_t> bytes = testing::WithLength(
+          layout, testing::SampleEncoding(layout, &rng, run, true), dim,
+          length);
+      ASSERT_TRUE(bus.PublishRaw(kStepChannel, bytes.data(),
+                                 static_cast<int>(bytes.size())));
+    }
+  }
+  const std::vector<uint8_t> good = testing::SampleEncoding(layout, &rng, 42);
+  bus.PublishRaw(kStepChannel, good.data(), static_cast<int>(good.size()));
+  Drain(&bus);
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(bus.counters().decode_errors, 3);
+  EXPECT_EQ(bus.counters().foreign_run, 3);
+  EXPECT_EQ(bus.last_decode_error(),
+            "HBF_STEP: step_t: observation_dim for prev_observation = -1 is "
+            "negative");
 }
 
 TEST(LcmBusTest, HandlerExceptionIsRethrownFromHandleAndTheBusGoesOn) {

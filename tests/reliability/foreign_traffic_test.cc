@@ -1,6 +1,6 @@
 // Other traffic: two runs at once on one host do not hear each other;
 // messages of another run, replayed old messages, undecodable datagrams and
-// oversized arrays are counted and ignored, and change nothing.
+// arrays of the wrong width are counted and ignored, and change nothing.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -107,12 +107,14 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
     raw.publish("HBF_PROPOSAL_02", garbage.data(), garbage.size());
     raw.publish("HBF_ACTION", garbage.data(), garbage.size());
     SendRawUdp(7852, garbage);
-    // This run, but oversized or impossible: a 1000-wide proposal for a
-    // decided step, a member that does not exist, a step with huge arrays.
+    // This run, but of the wrong width or impossible: a 50-wide proposal for
+    // a decided step, a member that does not exist, a step with wide arrays
+    // (within the protocol's limits: wider ones are undecodable, see
+    // forged_lengths_test.cc).
     proposal.run_id = 852;
     proposal.step = now - 3;
-    proposal.action_dim = 1000;
-    proposal.action.assign(1000, 0.5f);
+    proposal.action_dim = 50;
+    proposal.action.assign(50, 0.5f);
     bus.Publish("HBF_PROPOSAL_01", proposal);
     proposal.step = now;
     proposal.member = 70;
@@ -121,16 +123,16 @@ TEST(ForeignTrafficTest, TwoRunsAtOnceAndInjectedTrafficChangeNothing) {
     bus.Publish("HBF_PROPOSAL_70", proposal);
     step = seen_step;
     step.step = now + 1;
-    step.observation_dim = 20000;
-    step.state_dim = 20000;
-    step.prev_observation.assign(20000, 1.f);
-    step.observation.assign(20000, 1.f);
-    step.state.assign(20000, 1.0);
+    step.observation_dim = 200;
+    step.state_dim = 200;
+    step.prev_observation.assign(200, 1.f);
+    step.observation.assign(200, 1.f);
+    step.state.assign(200, 1.0);
     bus.Publish("HBF_STEP", step);
     action.run_id = 852;
     action.step = now - 3;
-    action.action_dim = 1000;
-    action.action.assign(1000, 2.0f);
+    action.action_dim = 50;
+    action.action.assign(50, 2.0f);
     bus.Publish("HBF_ACTION", action);
     // A replayed old step of this run.
     bus.Publish("HBF_STEP", seen_step);
