@@ -6,7 +6,7 @@
 
 #include "common/channels.h"
 #include "common/clock.h"
-#include "common/lcm_bus.h"
+#include "common/lcm_url.h"
 #include "common/random.h"
 
 namespace hbf {
