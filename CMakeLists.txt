@@ -18,6 +18,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # for binaries that must run on other CPUs.
 option(HBF_NATIVE "Compile with -march=native" ON)
 
+# Fuzzing (tests/fuzz/, docs/security.md): with clang, every library is
+# built with coverage for libFuzzer and with AddressSanitizer and
+# UndefinedBehaviorSanitizer, and tests/fuzz adds the fuzz_<target>
+# binaries. tests/fuzz/fuzz.sh configures such a build of its own.
+option(HBF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(HBF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HBF_FUZZ=ON needs clang (CXX=clang++), not "
+            "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                     -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
                     -Wformat=2)

@@ -43,6 +43,7 @@ add_subdirectory(integration)
 add_subdirectory(reliability)
 add_subdirectory(benchmark)
 add_subdirectory(experiments)
+add_subdirectory(fuzz)
 
 # Every C++ file is clang-formatted (Google style, docs/style.md).
 add_test(NAME clang_format_check
