@@ -106,6 +106,10 @@ TEST(WireCheckTest, EveryTruncationIsRefused) {
         CheckWire(layout, longer.data(), static_cast<int64_t>(longer.size()));
     EXPECT_TRUE(v.ok());
     EXPECT_EQ(v.consumed, static_cast<int64_t>(bytes.size()));
+    // lcm-gen's C++ decoder ignores them too: it decodes the message alone.
+    Msg msg;
+    EXPECT_EQ(msg.decode(longer.data(), 0, static_cast<int>(longer.size())),
+              static_cast<int>(bytes.size()));
   });
 }
 
