@@ -77,7 +77,7 @@ struct LogScan {
 JoinedRun FindRun(const std::string& path, std::optional<int64_t> run_id) {
   run_announce_t announce{};
   bool found = false;
-  ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
+  const LogExtent extent = ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
     if (e.channel != kRunChannel) return true;
     run_announce_t msg{};
     DecodeLogEvent(path, e, &msg);
@@ -89,7 +89,8 @@ JoinedRun FindRun(const std::string& path, std::optional<int64_t> run_id) {
   if (!found) {
     throw std::runtime_error(
         path + ": no HBF_RUN announcement" +
-        (run_id ? " for run " + std::to_string(*run_id) : std::string()));
+        (run_id ? " for run " + std::to_string(*run_id) : std::string()) +
+        (extent.cut() ? " (" + CutWarning(path, extent) + ")" : ""));
   }
   const std::string which =
       path + ": HBF_RUN of run " + std::to_string(announce.run_id);

@@ -58,6 +58,63 @@ TEST(LcmLogEventsTest, VisitsEveryEventInOrderAndStopsEarly) {
   EXPECT_FALSE(IsProposalChannel("HBF_PROPOSAL"));
 }
 
+// LCM 1.3.1's reader allocates an event's payload length + 1 bytes in int32
+// and reads into it unchecked: 2^31 - 1 crashed it. An event whose lengths
+// do not fit in the file ends the whole events instead.
+TEST(LcmLogEventsTest, AnEventLongerThanTheFileEndsTheWholeEvents) {
+  const std::string path = TempPath("forged.lcmlog");
+  WriteThreeEvents(path);
+  const LogExtent three =
+      ForEachLogEvent(path, [](const lcm::LogEvent&) { return true; });
+  for (const uint32_t data_bytes : {0x7fffffffu, 0x80000000u, 1u << 28}) {
+    for (const uint32_t channel_bytes : {7u, 0u, 5000u, 0xffffffffu}) {
+      {
+        std::ofstream out(path, std::ios::binary | std::ios::app);
+        const unsigned char header[28] = {
+            0xED,
+            0xA1,
+            0xDA,
+            0x01,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            3,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            static_cast<unsigned char>(channel_bytes >> 24),
+            static_cast<unsigned char>(channel_bytes >> 16),
+            static_cast<unsigned char>(channel_bytes >> 8),
+            static_cast<unsigned char>(channel_bytes),
+            static_cast<unsigned char>(data_bytes >> 24),
+            static_cast<unsigned char>(data_bytes >> 16),
+            static_cast<unsigned char>(data_bytes >> 8),
+            static_cast<unsigned char>(data_bytes)};
+        out.write(reinterpret_cast<const char*>(header), sizeof(header));
+        out << "HBF_RUN and a few bytes, far fewer than it says";
+      }
+      int visited = 0;
+      const LogExtent extent = ForEachLogEvent(path, [&](const lcm::LogEvent&) {
+        ++visited;
+        return true;
+      });
+      EXPECT_EQ(visited, 3) << data_bytes << " " << channel_bytes;
+      EXPECT_TRUE(extent.cut());
+      EXPECT_EQ(extent.whole_bytes, three.whole_bytes);
+      WriteThreeEvents(path);
+    }
+  }
+}
+
 TEST(LcmLogEventsTest, ACutLogYieldsItsWholeEventsAndSaysWhereItWasCut) {
   const std::string path = TempPath("cut.lcmlog");
   WriteThreeEvents(path);
