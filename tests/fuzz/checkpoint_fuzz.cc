@@ -8,6 +8,7 @@
 // error) and leaves the agent as it was; any other exception, a crash or a
 // sanitizer report is a finding.
 #include <Eigen/Core>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -62,11 +63,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = hbf::fuzz::InputFile(
       reinterpret_cast<const uint8_t*>(file.data()), file.size(), ".ckpt");
   hbf::DdpgAgent* agent = hbf::Agent();
+  // Bit for bit: an accepted payload may have loaded NaN weights, and NaN
+  // compares unequal to itself.
   const Eigen::VectorXf before = agent->ddpg().actor().params();
   try {
     hbf::LoadCheckpoint(path, agent);
   } catch (const std::runtime_error&) {
-    if (agent->ddpg().actor().params() != before) {
+    const Eigen::VectorXf& after = agent->ddpg().actor().params();
+    if (after.size() != before.size() ||
+        std::memcmp(after.data(), before.data(),
+                    sizeof(float) * static_cast<size_t>(before.size())) != 0) {
       hbf::fuzz::Finding("a refused checkpoint changed the agent");
     }
   }
