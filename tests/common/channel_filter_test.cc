@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/channels.h"
 #include "common/clock.h"
 #include "common/lcm_bus.h"
 #include "hbf/proposal_t.hpp"
@@ -209,18 +210,19 @@ TEST(ChannelFilterUdpmTest, LargeMessageOnSubscribedChannelArrives) {
   LcmBus publisher(kUrl);
   step_t big{};
   big.run_id = 1;
-  big.observation_dim = 4000;  // 32 KB of floats: LCM sends it in fragments
-  big.state_dim = 4000;
+  // The widest step the protocol accepts, 4 KB: LCM sends it in fragments.
+  big.observation_dim = kMaxObservationDim;
+  big.state_dim = kMaxStateDim;
   big.action_dim = 1;
-  big.prev_observation.assign(4000, 0.5f);
+  big.prev_observation.assign(kMaxObservationDim, 0.5f);
   big.prev_action.assign(1, 0.0f);
-  big.observation.assign(4000, 0.25f);
-  big.state.assign(4000, 1.0);
+  big.observation.assign(kMaxObservationDim, 0.25f);
+  big.state.assign(kMaxStateDim, 1.0);
   ASSERT_GT(big.getEncodedSize(), 1400);
   ASSERT_TRUE(publisher.Publish("HBF_STEP", big));
   DispatchUntil(receiver, [&] { return steps == 1; });
   EXPECT_EQ(steps, 1);
-  EXPECT_EQ(width, 4000u);
+  EXPECT_EQ(width, static_cast<size_t>(kMaxObservationDim));
 }
 
 TEST(ChannelFilterUdpmTest, SwitchedOffByTheEnvironment) {
