@@ -1,8 +1,10 @@
 # add_lcm_types(<name> PACKAGE <pkg> FILES <a_t.lcm> ...)
 #
 # Generates C++ headers, Python modules (<build>/python/<pkg>/, for
-# python/hbf_log) and, when Java is found, Java classes plus <name>.jar, all
-# into the build tree. Enforces the project's conventions at configure time:
+# python/hbf_log), <pkg>/wire_rules.hpp (the wire layout of every type, for
+# the bounded check before decoding: common/wire_check.h) and, when Java is
+# found, Java classes plus <name>.jar, all into the build tree. Enforces the
+# project's conventions at configure time:
 # one struct per file, file name == struct name, every file in <pkg>.
 function(add_lcm_types name)
   cmake_parse_arguments(ARG "" "PACKAGE" "FILES" ${ARGN})
@@ -55,7 +57,16 @@ function(add_lcm_types name)
     DEPENDS ${abs_files} ${pys}
     COMMENT "lcm-gen --python ${ARG_PACKAGE}/__init__.py"
     VERBATIM)
-  add_custom_target(${name}_gen DEPENDS ${hpps} ${pys} "${py_init}")
+  # The bounded check of every type (common/wire_check.h): the wire layouts,
+  # generated from the same .lcm files (tools/lcm_wire_rules.py).
+  set(rules "${gen}/cpp/${ARG_PACKAGE}/wire_rules.hpp")
+  set(rules_tool "${PROJECT_SOURCE_DIR}/tools/lcm_wire_rules.py")
+  add_custom_command(OUTPUT "${rules}"
+    COMMAND "${Python3_EXECUTABLE}" "${rules_tool}" "${rules}" ${ARG_FILES}
+    DEPENDS "${rules_tool}" ${ARG_FILES}
+    COMMENT "lcm_wire_rules.py ${ARG_PACKAGE}/wire_rules.hpp"
+    VERBATIM)
+  add_custom_target(${name}_gen DEPENDS ${hpps} ${pys} "${py_init}" "${rules}")
   add_library(${name} INTERFACE)
   # SYSTEM: lcm-gen output is not held to our warning flags.
   target_include_directories(${name} SYSTEM INTERFACE "${gen}/cpp")

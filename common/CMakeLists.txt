@@ -1,8 +1,9 @@
 # common/: what every part of hbf shares, in two libraries so that the build
 # itself keeps LCM out of the algorithms (docs/architecture.md):
 #   hbf_base  files, CSV, settings, signals, thread priorities, sequence
-#             counting, LCM URL checks; header-only random numbers, clocks
-#             and checks. No LCM.
+#             counting, LCM URL checks, the bounded check of encoded
+#             messages (wire_check); header-only random numbers, clocks and
+#             checks. No LCM.
 #   hbf_bus   LcmBus and its kernel-side channel filter. Links LCM.
 execute_process(COMMAND git rev-parse --short HEAD
                 WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
@@ -21,7 +22,8 @@ add_library(hbf_base STATIC
   sequence_tracker.cc
   settings.cc
   signals.cc
-  thread_priority.cc)
+  thread_priority.cc
+  wire_check.cc)
 target_include_directories(hbf_base PUBLIC "${PROJECT_BINARY_DIR}/generated")
 target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
                       Threads::Threads)
@@ -29,7 +31,9 @@ target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
 add_library(hbf_bus STATIC
   channel_filter.cc
   lcm_bus.cc)
-target_link_libraries(hbf_bus PUBLIC hbf_base lcm::lcm)
+# The bus checks every message against its generated wire layout
+# (hbf/wire_rules.hpp of hbf_lcmtypes) before it decodes it.
+target_link_libraries(hbf_bus PUBLIC hbf_base hbf_lcmtypes lcm::lcm)
 
 # hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
 add_executable(hbf-logger logger_main.cc)
