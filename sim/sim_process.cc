@@ -87,6 +87,8 @@ class SimProcess::Impl : public EpisodeDriver {
   // action arrived when `until_action`; false on a stop or a lost peer.
   bool ServeUntil(int64_t until_us, bool until_action);
   std::vector<MemberTiming> MemberTimings() const;
+  // True (and the run's failure set) when no member is alive any more.
+  bool NoMemberLeft(int64_t now_us);
 
   // Housekeeping while waiting.
   void Poll(int timeout_ms);
@@ -310,15 +312,9 @@ bool SimProcess::Impl::WaitForAction(Eigen::VectorXd* action) {
     Poll(kPollMs);
     const int64_t now = MonotonicMicros();
     const StepExchange::Wait wait = exchange_->Poll(now);
-    if (members_.AllLost(now)) {
-      // The arbiter answers at once when it waits for nobody: without this
-      // the run would race to its end on safe actions.
-      failure_ = "no member left: none has been alive for " +
-                 FormatShort(members_.absent_s(now), 3) +
-                 " s (the arbiter's view) at step " +
-                 std::to_string(exchange_->last_step().step);
-      return false;
-    }
+    // The arbiter answers at once when it waits for nobody: without this
+    // the run would race to its end on safe actions.
+    if (NoMemberLeft(now)) return false;
     if (wait == StepExchange::Wait::kArrived) break;
     if (wait == StepExchange::Wait::kResend) {
       step_t repeat = exchange_->last_step();
@@ -462,19 +458,22 @@ std::vector<MemberTiming> SimProcess::Impl::MemberTimings() const {
   return members;
 }
 
+bool SimProcess::Impl::NoMemberLeft(int64_t now_us) {
+  if (!members_.AllLost(now_us)) return false;
+  failure_ = "no member left: none has been alive for " +
+             FormatShort(members_.absent_s(now_us), 3) +
+             " s (the arbiter's view) at step " +
+             std::to_string(exchange_->last_step().step);
+  return true;
+}
+
 bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
   while (!StopRequested()) {
     CheckStall();
     int64_t now = MonotonicMicros();
     if (until_action && exchange_->arrived()) return true;
     if (now >= until_us) return true;
-    if (members_.AllLost(now)) {
-      failure_ = "no member left: none has been alive for " +
-                 FormatShort(members_.absent_s(now), 3) +
-                 " s (the arbiter's view) at step " +
-                 std::to_string(exchange_->last_step().step);
-      return false;
-    }
+    if (NoMemberLeft(now)) return false;
     if (exchange_->arbiter_silent_s(now) > config_.peer_timeout_s) {
       failure_ = "arbiter lost: silent for " +
                  FormatShort(exchange_->arbiter_silent_s(now), 3) +
