@@ -141,6 +141,7 @@ class SimProcess::Impl : public EpisodeDriver {
   std::unique_ptr<TickSchedule> ticks_;
   std::unique_ptr<RealtimeReport> realtime_;
   Eigen::VectorXd held_action_;          // the action executed at the last step
+  int64_t action_arrived_us_ = 0;        // when the awaited action came
   Eigen::VectorXd safe_action_;          // zero, clamped into the bounds
   std::vector<int64_t> late_proposals_;  // per member (arbiter status)
   std::vector<int64_t> member_updates_;  // per member (learner heartbeats)
@@ -197,7 +198,13 @@ void SimProcess::Impl::Subscribe() {
       });
   bus_->Subscribe<final_action_t>(
       kActionChannel, [this](const final_action_t& msg, const std::string&) {
-        exchange_->OnAction(msg, MonotonicMicros());
+        const int64_t now = MonotonicMicros();
+        if (ticks_ && exchange_->awaiting() && now > ticks_->deadline_us()) {
+          // Real time: it came after the deadline (the wait noticed it only
+          // now): late, never applied.
+          exchange_->Expire();
+        }
+        if (exchange_->OnAction(msg, now)) action_arrived_us_ = now;
       });
   if (!config_.realtime) return;
   bus_->Subscribe<learner_status_t>(
@@ -508,7 +515,7 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
   int64_t latency_us = -1;
   bool safe = false;
   if (exchange_->arrived()) {
-    latency_us = MonotonicMicros() - published_us;
+    latency_us = action_arrived_us_ - published_us;
     const final_action_t& decided = exchange_->action();
     CountDecision(decided);
     safe = decided.safe_action;
