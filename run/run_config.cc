@@ -46,6 +46,12 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
     s.Set("run.action_deadline_ms", FormatExact(c->control_period_ms / 3));
   }
   c->action_deadline_ms = s.GetDouble("run.action_deadline_ms");
+  if (c->action_deadline_ms / c->time_scale < 0.1) {
+    throw ConfigError(
+        "run.action_deadline_ms = " + FormatShort(c->action_deadline_ms) +
+        " at run.time_scale = " + FormatShort(c->time_scale) +
+        " leaves less than 0.1 ms of wall clock for a decision");
+  }
   if (c->action_deadline_ms >= c->control_period_ms) {
     throw ConfigError(
         "run.action_deadline_ms = " + FormatShort(c->action_deadline_ms) +

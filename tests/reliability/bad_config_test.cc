@@ -56,5 +56,24 @@ TEST(BadConfigTest, AValueThatWouldNotReadBackIsRefused) {
   EXPECT_EQ(again.output, first.output);
 }
 
+TEST(BadConfigTest, RealTimeTimingThatCannotWorkIsRefused) {
+  const std::string rt = "--run.mode realtime ";
+  ExpectRefused(rt + "--run.action_deadline_ms 30",
+                "run.action_deadline_ms = 30 must be below the control "
+                "period (30 ms)");
+  ExpectRefused(rt + "--run.action_deadline_ms 0.5 --run.time_scale 10",
+                "leaves less than 0.1 ms of wall clock");
+  ExpectRefused(rt + "--arbiter.decide_margin_ms 10",
+                "arbiter.decide_margin_ms = 10 must be below the wall-clock "
+                "action deadline (10 ms");
+  ExpectRefused(rt + "--run.time_scale 0", "run.time_scale");
+  ExpectRefused("--run.mode fast", "run.mode");
+  // The defaults: the pendulum's 30 ms and a third of it, announced.
+  const CommandResult ok = Check(rt);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_TRUE(Contains(ok.output, "control_period_ms = 30\n")) << ok.output;
+  EXPECT_TRUE(Contains(ok.output, "action_deadline_ms = 10\n")) << ok.output;
+}
+
 }  // namespace
 }  // namespace hbf
