@@ -18,15 +18,15 @@ BackgroundTrainer::BackgroundTrainer(DdpgAgent* agent, PolicySnapshot* snapshot,
   thread_ =
       std::thread([this, background_priority] { Loop(background_priority); });
   // Until the thread has its priority, report() would not say what it got.
-  std::unique_lock<std::mutex> lock(report_mutex_);
-  started_.wait(lock, [this] { return !report_.priority.empty(); });
+  std::unique_lock<PiMutex> lock(report_mutex_);
+  started_.wait(lock, [this] { return !priority_.empty(); });
 }
 
 BackgroundTrainer::~BackgroundTrainer() { Stop(); }
 
 void BackgroundTrainer::Add(Transition transition) {
   {
-    std::lock_guard<std::mutex> lock(queue_mutex_);
+    std::lock_guard<PiMutex> lock(queue_mutex_);
     queue_.push_back(std::move(transition));
     idle_now_ = false;
   }
@@ -34,23 +34,23 @@ void BackgroundTrainer::Add(Transition transition) {
 }
 
 void BackgroundTrainer::WithAgent(const std::function<void(DdpgAgent&)>& fn) {
-  std::lock_guard<std::mutex> lock(agent_mutex_);
+  std::lock_guard<PiMutex> lock(agent_mutex_);
   fn(*agent_);
 }
 
 BackgroundTrainer::Report BackgroundTrainer::report() const {
-  std::lock_guard<std::mutex> lock(report_mutex_);
+  std::lock_guard<PiMutex> lock(report_mutex_);
   return report_;
 }
 
 void BackgroundTrainer::ResetWindow() {
-  std::lock_guard<std::mutex> lock(queue_mutex_);
+  std::lock_guard<PiMutex> lock(queue_mutex_);
   reset_window_ = true;
   wake_.notify_one();
 }
 
 bool BackgroundTrainer::WaitIdle(int64_t timeout_us) {
-  std::unique_lock<std::mutex> lock(queue_mutex_);
+  std::unique_lock<PiMutex> lock(queue_mutex_);
   return idle_.wait_for(lock, std::chrono::microseconds(timeout_us), [this] {
     return idle_now_ || stop_;
   }) && idle_now_;
@@ -58,7 +58,7 @@ bool BackgroundTrainer::WaitIdle(int64_t timeout_us) {
 
 void BackgroundTrainer::Stop() {
   {
-    std::lock_guard<std::mutex> lock(queue_mutex_);
+    std::lock_guard<PiMutex> lock(queue_mutex_);
     stop_ = true;
   }
   wake_.notify_all();
@@ -71,8 +71,7 @@ void BackgroundTrainer::PublishReport(int64_t dropped_updates) {
   r.replay_size = static_cast<int64_t>(agent_->memory().size());
   r.owed_updates = agent_->owed_updates();
   r.dropped_updates = dropped_updates;
-  std::lock_guard<std::mutex> lock(report_mutex_);
-  r.priority = report_.priority;
+  std::lock_guard<PiMutex> lock(report_mutex_);
   report_ = std::move(r);
 }
 
@@ -80,8 +79,8 @@ void BackgroundTrainer::Loop(bool background_priority) {
   const std::string priority = background_priority ? MakeThreadBackground().what
                                                    : MakeThreadNormal().what;
   {
-    std::lock_guard<std::mutex> lock(report_mutex_);
-    report_.priority = priority;
+    std::lock_guard<PiMutex> lock(report_mutex_);
+    priority_ = priority;
   }
   started_.notify_all();
   int64_t dropped = 0;
@@ -89,7 +88,7 @@ void BackgroundTrainer::Loop(bool background_priority) {
   while (true) {
     bool reset = false;
     {
-      std::unique_lock<std::mutex> lock(queue_mutex_);
+      std::unique_lock<PiMutex> lock(queue_mutex_);
       const bool owed = agent_->owed_updates() > 0;
       if (queue_.empty() && !owed && !reset_window_ && !stop_) {
         idle_now_ = true;
@@ -103,7 +102,7 @@ void BackgroundTrainer::Loop(bool background_priority) {
       reset_window_ = false;
     }
     {
-      std::lock_guard<std::mutex> lock(agent_mutex_);
+      std::lock_guard<PiMutex> lock(agent_mutex_);
       if (reset) agent_->ResetWindowStats();
       for (const Transition& t : batch) {
         agent_->Observe(t.obs, t.action, t.reward, t.next_obs, t.absorbing);
@@ -115,7 +114,7 @@ void BackgroundTrainer::Loop(bool background_priority) {
       PublishReport(dropped);
     }
   }
-  std::lock_guard<std::mutex> lock(queue_mutex_);
+  std::lock_guard<PiMutex> lock(queue_mutex_);
   idle_now_ = true;
   idle_.notify_all();
 }

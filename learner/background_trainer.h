@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "common/pi_mutex.h"
 #include "learner/ddpg_agent.h"
 #include "learner/policy_snapshot.h"
 
@@ -34,6 +35,9 @@ struct Transition {
 /// (counted): training on the newest transitions matters more than paying
 /// an ever-growing debt.
 ///
+/// Its locks inherit priority (PiMutex): the real-time acting thread never
+/// waits behind a SCHED_IDLE trainer that the scheduler does not run.
+///
 /// The agent belongs to the thread while it runs: other threads reach it
 /// only through WithAgent() (e.g. a checkpoint), read its figures from
 /// report(), and use its exploration noise (which training never touches).
@@ -45,7 +49,6 @@ class BackgroundTrainer {
     int64_t replay_size = 0;      // transitions held
     int64_t owed_updates = 0;     // updates owed, not yet done
     int64_t dropped_updates = 0;  // updates dropped beyond the backlog limit
-    std::string priority;         // what the scheduler granted the thread
   };
 
   /// `background_priority`: the thread asks for SCHED_IDLE (nice 19 where
@@ -62,8 +65,12 @@ class BackgroundTrainer {
   /// Runs `fn` on the agent between two updates, the thread held meanwhile.
   void WithAgent(const std::function<void(DdpgAgent&)>& fn);
 
-  /// The report as of now.
+  /// The report as of now (copies a few numbers, never allocates).
   Report report() const;
+
+  /// What the scheduler granted the training thread (set before the
+  /// constructor returns).
+  const std::string& priority() const { return priority_; }
 
   /// Starts a new stats window (e.g. at an episode end) before the next
   /// update.
@@ -84,19 +91,20 @@ class BackgroundTrainer {
   PolicySnapshot* snapshot_;
   int64_t max_owed_updates_;
 
-  mutable std::mutex queue_mutex_;
-  std::condition_variable wake_;
-  std::condition_variable idle_;
+  mutable PiMutex queue_mutex_;
+  std::condition_variable_any wake_;
+  std::condition_variable_any idle_;
   std::deque<Transition> queue_;
   bool stop_ = false;
   bool reset_window_ = false;
   bool idle_now_ = true;
 
-  std::mutex agent_mutex_;  // held by the thread for each store or update
+  PiMutex agent_mutex_;  // held by the thread for each store or update
 
-  mutable std::mutex report_mutex_;
-  std::condition_variable started_;
+  mutable PiMutex report_mutex_;
+  std::condition_variable_any started_;
   Report report_;
+  std::string priority_;
 
   std::thread thread_;
 };

@@ -19,6 +19,7 @@
 #include "common/clock.h"
 #include "common/files.h"
 #include "common/lcm_bus.h"
+#include "common/pi_mutex.h"
 #include "common/process_main.h"
 #include "common/signals.h"
 #include "common/thread_priority.h"
@@ -125,7 +126,7 @@ class LearnerProcess::Impl {
   std::unique_ptr<CsvWriter> episodes_csv_;
 
   // Heartbeat, published from its own thread.
-  std::mutex snapshot_mutex_;
+  PiMutex snapshot_mutex_;  // shared with the heartbeat thread
   learner_status_t snapshot_{};
   std::atomic<bool> heartbeat_stop_{false};
   std::condition_variable heartbeat_wake_;
@@ -318,8 +319,7 @@ void LearnerProcess::Impl::StartRealtime() {
   std::fprintf(stderr,
                "[learner %d] real time: acting thread %s; training thread "
                "%s\n",
-               options_.member, acting.c_str(),
-               trainer_->report().priority.c_str());
+               options_.member, acting.c_str(), trainer_->priority().c_str());
 }
 
 LearnerStats LearnerProcess::Impl::Stats() const {
@@ -337,7 +337,7 @@ int64_t LearnerProcess::Impl::ReplaySize() const {
 void LearnerProcess::Impl::UpdateSnapshot() {
   const LearnerStats stats = Stats();
   const int64_t replay_size = ReplaySize();
-  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  std::lock_guard<PiMutex> lock(snapshot_mutex_);
   snapshot_.run_id = run_.announce.run_id;
   snapshot_.member = options_.member;
   snapshot_.last_step = steps_->sequence().last();
@@ -360,7 +360,7 @@ void LearnerProcess::Impl::HeartbeatLoop() {
   while (!heartbeat_stop_) {
     learner_status_t msg{};
     {
-      std::lock_guard<std::mutex> lock(snapshot_mutex_);
+      std::lock_guard<PiMutex> lock(snapshot_mutex_);
       msg = snapshot_;
     }
     msg.utime = WallMicros();

@@ -67,7 +67,7 @@ TEST(BackgroundTrainerTest, OneTransitionAtATimeTrainsExactlyAsInLockstep) {
     EXPECT_EQ(report.replay_size, 120);
     EXPECT_EQ(report.owed_updates, 0);
     EXPECT_EQ(report.dropped_updates, 0);
-    EXPECT_FALSE(report.priority.empty());
+    EXPECT_FALSE(trainer.priority().empty());
   }
   // Bit for bit: the same minibatches in the same order.
   EXPECT_EQ(agent.ddpg().actor().params(), lockstep.ddpg().actor().params());
