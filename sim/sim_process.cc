@@ -518,10 +518,11 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
     latency_us = action_arrived_us_ - published_us;
     const final_action_t& decided = exchange_->action();
     CountDecision(decided);
-    safe = decided.safe_action;
+    // An unusable final action (counted bad) is replaced by the safe one.
     source = exchange_->Apply(action) == StepExchange::Applied::kGood
                  ? ActionSource::kFinal
                  : ActionSource::kSafe;
+    safe = decided.safe_action || source == ActionSource::kSafe;
   } else {
     // Missed: the plant moves on with the action it already has; the
     // late final action is never applied to this or a later step.
