@@ -23,5 +23,5 @@ add_dependencies(realtime_run_test ${HBF_PROCESS_TARGETS})
 hbf_test(realtime_learning_test LIBS hbf_bus NETNS SERIAL TIMEOUT 900
          LABELS "integration;learning;realtime")
 target_compile_definitions(realtime_learning_test PRIVATE
-  HBF_REALTIME_SCALE="3.5")
+  HBF_REALTIME_SCALE="3")
 add_dependencies(realtime_learning_test ${HBF_PROCESS_TARGETS})

@@ -3,9 +3,12 @@
 // processes, DC-ED-DC, 30000 learning steps), now with the plant ticking on
 // the wall clock and the learners training in the background, must reach
 // the same threshold within the same number of steps: the mean of its last
-// 10 test returns beats -1000. The time scale (HBF_REALTIME_SCALE) is the
-// fastest at which the learners of this 2-core machine still achieve their
-// configured updates (docs/real-time.md gives the figures).
+// 10 test returns beats -1000. The time scale (HBF_REALTIME_SCALE, 3: 10 ms
+// ticks) leaves the training threads about a third of a 2-core machine
+// spare: they run at SCHED_IDLE, so other work on the machine (a build)
+// takes their share first, and the summary then says the machine could not
+// keep up (docs/real-time.md, "What a lost member or an overloaded machine
+// does").
 
 #include <cstdio>
 #include <numeric>
