@@ -15,9 +15,9 @@ add_dependencies(learning_test ${HBF_PROCESS_TARGETS})
 hbf_test(offline_replay_run_test LIBS hbf_bus NETNS TIMEOUT 120
          LABELS integration)
 add_dependencies(offline_replay_run_test ${HBF_PROCESS_TARGETS})
-# Real-time runs: the figures of a run must not share the machine with other
-# tests (SERIAL).
-hbf_test(realtime_run_test LIBS hbf_bus NETNS SERIAL TIMEOUT 300
+# Real-time runs. Their control threads run at SCHED_FIFO, so they share the
+# machine with other tests; the learning test needs its spare CPU (SERIAL).
+hbf_test(realtime_run_test LIBS hbf_bus NETNS TIMEOUT 300
          LABELS "integration;realtime")
 add_dependencies(realtime_run_test ${HBF_PROCESS_TARGETS})
 hbf_test(realtime_learning_test LIBS hbf_bus NETNS SERIAL TIMEOUT 900
