@@ -1,6 +1,7 @@
 # Finds hbf's dependencies as Debian 12 installs them.
 #   Eigen 3.4 (libeigen3-dev), LCM 1.3.1 (liblcm-dev, liblcm-bin, liblcm-java),
-#   MuJoCo 2.2.2 (libmujoco-dev), Boost.Program_options, GoogleTest, Java.
+#   MuJoCo 2.2.2 (libmujoco-dev), Boost.Program_options, GoogleTest, Java,
+#   libsodium 1.0.18 (libsodium-dev: the MAC of authenticated traffic).
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -43,6 +44,11 @@ add_library(lcm::lcm UNKNOWN IMPORTED)
 set_target_properties(lcm::lcm PROPERTIES
   IMPORTED_LOCATION "${LCM_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${LCM_INCLUDE_DIR}")
+
+# libsodium: keyed BLAKE2b for the authentication trailer and random run
+# keys (common/message_auth.h, hbf-keygen).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 # Python 3 generates the wire layouts of the message types
 # (tools/lcm_wire_rules.py, cmake/LcmTypes.cmake).

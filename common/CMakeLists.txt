@@ -2,9 +2,12 @@
 # itself keeps LCM out of the algorithms (docs/architecture.md):
 #   hbf_base  files, CSV, settings, signals, thread priorities, sequence
 #             counting, LCM URL checks, the bounded check of encoded
-#             messages (wire_check); header-only random numbers, clocks and
+#             messages (wire_check), run key files and when a run needs one
+#             (key_file, run_key_policy); header-only random numbers, clocks and
 #             checks. No LCM.
-#   hbf_bus   LcmBus and its kernel-side channel filter. Links LCM.
+#   hbf_bus   LcmBus, its kernel-side channel filter and the authentication
+#             trailer of its messages (message_auth). Links LCM and
+#             libsodium.
 execute_process(COMMAND git rev-parse --short HEAD
                 WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
                 OUTPUT_VARIABLE HBF_GIT_REVISION
@@ -17,8 +20,10 @@ configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
 add_library(hbf_base STATIC
   config_key.cc
   files.cc
+  key_file.cc
   lcm_url.cc
   number_parse.cc
+  run_key_policy.cc
   sequence_tracker.cc
   settings.cc
   signals.cc
@@ -30,10 +35,12 @@ target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
 
 add_library(hbf_bus STATIC
   channel_filter.cc
-  lcm_bus.cc)
+  lcm_bus.cc
+  message_auth.cc)
 # The bus checks every message against its generated wire layout
 # (hbf/wire_rules.hpp of hbf_lcmtypes) before it decodes it.
-target_link_libraries(hbf_bus PUBLIC hbf_base hbf_lcmtypes lcm::lcm)
+target_link_libraries(hbf_bus PUBLIC hbf_base hbf_lcmtypes lcm::lcm
+                      PkgConfig::SODIUM)
 
 # hbf-logger: records every channel without LCM 1.3.1's silent queue drops.
 add_executable(hbf-logger logger_main.cc)
@@ -42,3 +49,7 @@ target_link_libraries(hbf-logger PRIVATE hbf_bus)
 # hbf-checkpoint: asks the learners of a running run to checkpoint.
 add_executable(hbf-checkpoint checkpoint_request_main.cc)
 target_link_libraries(hbf-checkpoint PRIVATE hbf_bus hbf_lcmtypes)
+
+# hbf-keygen: writes a random run key file (docs/security.md).
+add_executable(hbf-keygen keygen_main.cc)
+target_link_libraries(hbf-keygen PRIVATE hbf_base PkgConfig::SODIUM)

@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "common/run_key_policy.h"
 
 namespace hbf {
 
@@ -29,11 +32,46 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
 
 LcmBus::~LcmBus() = default;
 
+void LcmBus::SetRunKey(const RunKey& key) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  signer_ = std::make_unique<MessageSigner>(key, RandomSenderId());
+  verifier_ = std::make_unique<MessageVerifier>(key);
+}
+
+bool LcmBus::Authenticate(const lcm::ReceiveBuffer* buffer,
+                          const std::string& channel, int64_t* size) {
+  if (!verifier_) return true;
+  // LCM hands one message to every matching subscription within one
+  // HandleTimeout(): verify it once, or its sequence would read as a
+  // replay at the second subscription.
+  if (verified_dispatch_ != dispatch_) {
+    verified_dispatch_ = dispatch_;
+    const AuthVerdict verdict = verifier_->Verify(
+        channel, static_cast<const uint8_t*>(buffer->data), buffer->data_size);
+    verified_ok_ = verdict.ok();
+    verified_size_ = verdict.message_bytes;
+    if (!verified_ok_) {
+      counters_.unauthenticated++;
+      last_auth_error_ = channel + ": " + DescribeAuth(verdict);
+    }
+  }
+  *size = verified_size_;
+  return verified_ok_;
+}
+
 bool LcmBus::PublishRaw(const std::string& channel, const uint8_t* data,
                         int size) {
   // LCM's udpm publish is thread-safe, tcpq's is not: serialise here (and
-  // so errno is this call's).
+  // so errno is this call's, and sequences go out in their order).
   std::lock_guard<std::mutex> lock(publish_mutex_);
+  std::vector<uint8_t> signed_bytes;
+  if (signer_) {
+    signed_bytes.reserve(static_cast<size_t>(size) + kAuthTrailerBytes);
+    signed_bytes.assign(data, data + size);
+    signer_->Sign(channel, &signed_bytes);
+    data = signed_bytes.data();
+    size = static_cast<int>(signed_bytes.size());
+  }
   errno = 0;
   if (lcm_->publish(channel, data, static_cast<unsigned>(size)) != 0) {
     counters_.last_publish_errno = errno;
@@ -102,6 +140,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
 int LcmBus::HandleTimeout(int timeout_ms) {
   // LCM dispatches at most one message per call.
   errno = 0;
+  ++dispatch_;  // a new message for Authenticate()
   const int status = lcm_->handleTimeout(timeout_ms);
   if (handler_error_) {
     // LCM has returned and released the message: now the handler's
@@ -140,6 +179,16 @@ int LcmBus::HandlePending() {
     handled += n;
   }
   return handled;
+}
+
+void ConfigureRunKey(LcmBus* bus, const std::string& key_file, bool insecure,
+                     const std::string& who) {
+  const std::optional<RunKey> key =
+      ResolveRunKey(bus->url(), key_file, insecure);
+  if (insecure) {
+    std::fprintf(stderr, "%s\n", InsecureWarning(who, bus->url()).c_str());
+  }
+  if (key) bus->SetRunKey(*key);
 }
 
 }  // namespace hbf

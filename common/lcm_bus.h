@@ -13,7 +13,9 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "common/channel_filter.h"
+#include "common/key_file.h"
 #include "common/lcm_url.h"
+#include "common/message_auth.h"
 #include "common/wire_check.h"
 #include "hbf/wire_rules.hpp"
 
@@ -21,18 +23,22 @@ namespace hbf {
 
 /// What the bus saw that it did not pass on, and what it passed on.
 struct BusCounters {
-  std::atomic<int64_t> delivered{0};       // decoded and handed to a handler
-  std::atomic<int64_t> decode_errors{0};   // undecodable datagrams (bad
-                                           // fingerprint, truncated, garbage,
-                                           // a length beyond the data or
-                                           // above the protocol's limit)
-  std::atomic<int64_t> foreign_run{0};     // for another run (dropped before
-                                           // decoding)
-  std::atomic<int64_t> published{0};       // messages handed to the network
-  std::atomic<int64_t> publish_errors{0};  // messages that could not be
-                                           // (e.g. no multicast route)
-  std::atomic<int> last_publish_errno{0};  // errno of the last failure, 0
-                                           // for an encoding failure
+  std::atomic<int64_t> delivered{0};        // decoded and handed to a handler
+  std::atomic<int64_t> decode_errors{0};    // undecodable datagrams (bad
+                                            // fingerprint, truncated, garbage,
+                                            // a length beyond the data or
+                                            // above the protocol's limit)
+  std::atomic<int64_t> foreign_run{0};      // for another run (dropped before
+                                            // decoding)
+  std::atomic<int64_t> unauthenticated{0};  // with a run key: no valid
+                                            // trailer, a wrong MAC or a
+                                            // replayed sequence (dropped
+                                            // before anything else)
+  std::atomic<int64_t> published{0};        // messages handed to the network
+  std::atomic<int64_t> publish_errors{0};   // messages that could not be
+                                            // (e.g. no multicast route)
+  std::atomic<int> last_publish_errno{0};   // errno of the last failure, 0
+                                            // for an encoding failure
 };
 
 /// A small, typed layer over one lcm::LCM handle, shared by every process.
@@ -43,6 +49,12 @@ struct BusCounters {
 ///   only printed by LCM. Every message is checked on its raw bytes against
 ///   its type's wire layout first (common/wire_check.h): no length field
 ///   makes the bus allocate more than the datagram it received.
+/// * With a run key (SetRunKey()), every message published carries an
+///   authentication trailer (common/message_auth.h), and every message
+///   received must carry a valid one: the MAC and the sender's sequence
+///   are checked on the raw datagram first, before the run filter and the
+///   wire check; a message that fails is counted (unauthenticated) and
+///   dropped. Without a key nothing is added or checked.
 /// * With a run filter set, messages of other runs are counted and dropped,
 ///   from the run id at its fixed offset, before they are decoded.
 /// * An exception thrown by a handler (e.g. a file that cannot be written)
@@ -68,6 +80,13 @@ class LcmBus {
   void SetRunFilter(int64_t run_id) { run_filter_.store(run_id); }
   int64_t run_filter() const { return run_filter_.load(); }
 
+  /// Authenticates this bus's traffic with `key` from now on (call it
+  /// before the first publish and subscription): a random sender id, a
+  /// signed trailer on every published message, a verified one required on
+  /// every received message.
+  void SetRunKey(const RunKey& key);
+  bool authenticated() const { return signer_ != nullptr; }
+
   /// Encodes and publishes `msg` on `channel`. Returns false on failure and
   /// counts it with its errno (publish_errors, last_publish_errno): LCM's
   /// udpm transport keeps its send socket, so once the cause is gone (a
@@ -84,7 +103,8 @@ class LcmBus {
     return PublishRaw(channel, buffer.data(), size);
   }
 
-  /// Publishes `size` encoded bytes on `channel`, counted as Publish() does.
+  /// Publishes `size` encoded bytes on `channel` (with a run key, followed
+  /// by a trailer), counted as Publish() does.
   bool PublishRaw(const std::string& channel, const uint8_t* data, int size);
 
   /// The text of the errno of the last failed publish ("encoding failed"
@@ -133,6 +153,11 @@ class LcmBus {
   /// Handle*().
   const std::string& last_decode_error() const { return last_decode_error_; }
 
+  /// Why the last unauthenticated message was refused (DescribeAuth(), with
+  /// its channel); "" when none was. Read it from the thread that calls
+  /// Handle*().
+  const std::string& last_auth_error() const { return last_auth_error_; }
+
   /// Whether the kernel drops datagrams of unsubscribed channels before they
   /// wake this process (common/channel_filter.h): true for udpm buses whose
   /// subscriptions are all literal names or `PREFIX.*`, unless the
@@ -141,6 +166,13 @@ class LcmBus {
 
  private:
   struct SubscriptionBase;
+
+  // With a run key: whether the message LCM dispatches now is authentic
+  // (verified once per dispatch, however many subscriptions it reaches),
+  // and its size without the trailer in `*size`. Counts a refusal. Without
+  // a key: true, `*size` unchanged.
+  bool Authenticate(const lcm::ReceiveBuffer* buffer,
+                    const std::string& channel, int64_t* size);
 
   // Subscribes `sub` with an unbounded queue (never drop silently), finds
   // LCM's receive socket at the first subscription and attaches (or, for a
@@ -178,7 +210,9 @@ class LcmBus {
           filter_run(filter) {}
     void OnRaw(const lcm::ReceiveBuffer* buffer,
                const std::string& channel) override {
-      const int64_t size = buffer->data_size;
+      int64_t size = buffer->data_size;
+      // Authenticity first: a forged datagram reaches no parser.
+      if (!bus->Authenticate(buffer, channel, &size)) return;
       const auto* bytes = static_cast<const uint8_t*>(buffer->data);
       const WireLayout& layout = WireRules<Msg>::Layout();
       const int64_t filter = bus->run_filter_.load();
@@ -227,6 +261,8 @@ class LcmBus {
         : SubscriptionBase(bus_in), handler(std::move(fn)) {}
     void OnRaw(const lcm::ReceiveBuffer* buffer,
                const std::string& channel) override {
+      int64_t size = buffer->data_size;
+      if (!bus->Authenticate(buffer, channel, &size)) return;
       bus->counters_.delivered++;
       handler(*buffer, channel);
     }
@@ -244,9 +280,23 @@ class LcmBus {
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
   std::exception_ptr handler_error_;  // thrown by a handler, not yet rethrown
   std::string last_decode_error_;     // see last_decode_error()
+  std::string last_auth_error_;       // see last_auth_error()
+  std::unique_ptr<MessageSigner> signer_;      // with a run key
+  std::unique_ptr<MessageVerifier> verifier_;  // with a run key
+  uint64_t dispatch_ = 0;                      // HandleTimeout() calls so far
+  uint64_t verified_dispatch_ = 0;             // the dispatch last verified
+  bool verified_ok_ = false;                   // its outcome
+  int64_t verified_size_ = 0;                  // its size without the trailer
   std::atomic<int64_t> run_filter_{0};
   std::mutex publish_mutex_;
   BusCounters counters_;
 };
+
+/// Applies the run-key policy to `bus` (common/run_key_policy.h): with
+/// `key_file`, authenticates its traffic with that key; with `insecure`,
+/// prints InsecureWarning() for `who` (e.g. "[learner 3]") on stderr.
+/// Throws std::invalid_argument as ResolveRunKey() does.
+void ConfigureRunKey(LcmBus* bus, const std::string& key_file, bool insecure,
+                     const std::string& who);
 
 }  // namespace hbf

@@ -29,6 +29,7 @@ packages=(
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk
   libmujoco-dev
   libboost-program-options-dev
+  libsodium-dev
   libgtest-dev googletest
   iproute2 util-linux nftables procps
   clang-format
