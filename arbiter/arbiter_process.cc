@@ -345,6 +345,8 @@ void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
           std::to_string(bus_->counters().decode_errors.load()) + "\n";
   text += "bus_foreign_run " +
           std::to_string(bus_->counters().foreign_run.load()) + "\n";
+  text += "bus_unauthenticated " +
+          std::to_string(bus_->counters().unauthenticated.load()) + "\n";
   text += "bus_publish_errors " +
           std::to_string(bus_->counters().publish_errors.load()) + "\n";
   text += "duplicate_members " + std::to_string(duplicates_.count()) + "\n";
@@ -412,6 +414,8 @@ int ArbiterProcess::Impl::Run() {
                                   options_.recv_buf_size > 0
                                       ? options_.recv_buf_size
                                       : kDefaultReceiveBufferBytes);
+  ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
+                  "[arbiter]");
   JoinRun();
   if (!joined_) return kExitStopped;
   Subscribe();

@@ -10,6 +10,8 @@ namespace hbf {
 /// size, bounds, deadlines) comes from the run's announcement.
 struct ArbiterOptions {
   std::string lcm_url;        // must match the sim's
+  std::string key_file;       // the run key ("" = none; docs/security.md)
+  bool insecure = false;      // ttl=1 without a key, explicitly
   int recv_buf_size = 0;      // 0 = hbf's default
   int64_t run_id = 0;         // 0 = join the first run announced
   std::string out;            // folder for arbiter files ("" = run.out)

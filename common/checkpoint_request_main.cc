@@ -14,6 +14,7 @@
 #include "common/clock.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
+#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "hbf/checkpoint_request_t.hpp"
 
@@ -21,7 +22,8 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return hbf::RunMain("hbf-checkpoint", [&]() -> int {
-    std::string url, tag;
+    std::string url, tag, key_file;
+    bool insecure = false;
     int64_t run_id = 0;
     int member = -1;
     po::options_description description(
@@ -29,8 +31,12 @@ int main(int argc, char** argv) {
     description.add_options()("help,h", "print this help")(
         "lcm-url",
         po::value<std::string>(&url)->default_value(hbf::kDefaultLcmUrl),
-        "LCM URL of the run")("run-id", po::value<int64_t>(&run_id)->required(),
-                              "run addressed")(
+        "LCM URL of the run")(
+        "key-file", po::value<std::string>(&key_file),
+        "run key file (hbf-keygen FILE; required for ttl=1 unless --insecure)")(
+        "insecure", po::bool_switch(&insecure),
+        "run a ttl=1 URL without a key (isolated networks only; warns)")(
+        "run-id", po::value<int64_t>(&run_id)->required(), "run addressed")(
         "member", po::value<int>(&member)->default_value(-1),
         "member addressed (-1 = all)")(
         "tag", po::value<std::string>(&tag)->default_value("request"),
@@ -47,6 +53,7 @@ int main(int argc, char** argv) {
       throw hbf::ConfigError(std::string("command line: ") + e.what());
     }
     hbf::ValidateLcmUrl(url);
+    hbf::ResolveRunKey(url, key_file, insecure);  // before the bus starts
     if (member < -1 || member >= hbf::kMaxMembers) {
       throw hbf::ConfigError("--member " + std::to_string(member) +
                              ": accepted -1 (all) or 0.." +
@@ -60,6 +67,7 @@ int main(int argc, char** argv) {
                              "': letters, digits, '-' and '_' only");
     }
     hbf::LcmBus bus(url);
+    hbf::ConfigureRunKey(&bus, key_file, insecure, "[hbf-checkpoint]");
     hbf::checkpoint_request_t request{};
     request.utime = hbf::WallMicros();  // the learners' duplicate filter
     request.run_id = run_id;

@@ -21,6 +21,7 @@
 #include "common/clock.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
+#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "common/signals.h"
 
@@ -28,15 +29,21 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return hbf::RunMain("hbf-logger", [&]() -> int {
-    std::string url, output, channels;
+    std::string url, output, channels, key_file;
+    bool insecure = false;
     po::options_description description(
         "hbf-logger: records every LCM channel into an LCM log file.\noptions");
     description.add_options()("help,h", "print this help")(
         "lcm-url",
         po::value<std::string>(&url)->default_value(hbf::kDefaultLcmUrl),
-        "LCM URL to record")("output",
-                             po::value<std::string>(&output)->required(),
-                             "log file to write (overwritten)")(
+        "LCM URL to record")(
+        "key-file", po::value<std::string>(&key_file),
+        "run key file: record only authenticated messages (required for "
+        "ttl=1 unless --insecure)")(
+        "insecure", po::bool_switch(&insecure),
+        "run a ttl=1 URL without a key (isolated networks only; warns)")(
+        "output", po::value<std::string>(&output)->required(),
+        "log file to write (overwritten)")(
         "channels", po::value<std::string>(&channels)->default_value(".*"),
         "channels to record (LCM regular expression)");
     po::variables_map vm;
@@ -51,12 +58,14 @@ int main(int argc, char** argv) {
       throw hbf::ConfigError(std::string("command line: ") + e.what());
     }
     hbf::ValidateLcmUrl(url);
+    hbf::ResolveRunKey(url, key_file, insecure);  // before the log exists
     lcm::LogFile log(output, "w");
     if (!log.good()) {
       throw std::invalid_argument("cannot write log file '" + output + "'");
     }
     hbf::InstallStopHandlers();
     hbf::LcmBus bus(url);
+    hbf::ConfigureRunKey(&bus, key_file, insecure, "[hbf-logger]");
     int64_t events = 0;
     int64_t bytes = 0;
     bus.SubscribeRaw(channels, [&](const lcm::ReceiveBuffer& buffer,
@@ -85,8 +94,14 @@ int main(int argc, char** argv) {
     }
     bus.HandlePending();
     std::fflush(log.getFilePtr());
-    std::fprintf(stderr, "[logger] %lld events, %lld bytes\n",
-                 static_cast<long long>(events), static_cast<long long>(bytes));
+    std::fprintf(
+        stderr, "[logger] %lld events, %lld bytes%s\n",
+        static_cast<long long>(events), static_cast<long long>(bytes),
+        bus.authenticated()
+            ? ("; " + std::to_string(bus.counters().unauthenticated.load()) +
+               " unauthenticated messages not recorded")
+                  .c_str()
+            : "");
     return hbf::kExitOk;
   });
 }

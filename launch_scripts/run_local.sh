@@ -9,6 +9,11 @@
 #   --log            record every channel into <run>/run.lcmlog (hbf-logger)
 #   --port P         LCM port of the run (default: a free one in 7700-7999)
 #   --ttl 0|1        0 = this host only (default); 1 = learners on the LAN
+#                    (needs --key-file, or --insecure)
+#   --key-file FILE  run key (hbf-keygen FILE): every process signs and
+#                    checks every message (lcm.key_file; docs/security.md)
+#   --insecure       a ttl=1 run without a key (lcm.insecure; isolated
+#                    networks only, every process warns)
 #   --members A-B    start only these members here (others may join from
 #                    another machine with run_members.sh)
 #   --strict         a failing learner or logger stops the whole run
@@ -45,6 +50,8 @@ while [ $# -gt 0 ]; do
     --log) log=1 ;;
     --port) [ $# -ge 2 ] || die "--port needs a value"; port=$2; shift ;;
     --ttl) [ $# -ge 2 ] || die "--ttl needs a value"; ttl=$2; shift ;;
+    --key-file) [ $# -ge 2 ] || die "--key-file needs a value"; sim_args+=(--lcm.key_file "$2"); shift ;;
+    --insecure) sim_args+=(--lcm.insecure true) ;;
     --members) [ $# -ge 2 ] || die "--members needs a value"; members=$2; shift ;;
     --strict) strict=1 ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
@@ -99,6 +106,11 @@ url=$(value lcm url)
 n=$(value run members)
 env_name=$(value run env)
 peer_timeout=$(value run peer_timeout_s)
+# The run key (or the opt-out) goes to every process of the run.
+auth=()
+key_file=$(value lcm key_file)
+[ -n "$key_file" ] && auth+=(--key-file "$key_file")
+[ "$(value lcm insecure)" = true ] && auth+=(--insecure)
 timer_pid=""
 if ! has_key --run.out; then
   out="runs/$env_name-$(date +%Y%m%d-%H%M%S)-$run_id"
@@ -187,14 +199,14 @@ echo "run_local.sh: run $run_id, $n members of $env_name, on $url"
 echo "run_local.sh: run folder $out (process output in $out/logs/)"
 if [ "$log" -eq 1 ]; then
   # hbf-logger, not Debian's lcm-logger: see docs/running.md, "Logging".
-  start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" --output "$out/run.lcmlog"
+  start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" "${auth[@]}" --output "$out/run.lcmlog"
 fi
-start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" --run-id "$run_id" --out "$out"
+start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out"
 # --rejoin-timeout 0: these members share the host with hbf-sim, and this
 # script sees the sim end; members of other hosts wait for a lost sim.
 for m in $(seq "$first" "$last"); do
   start "learner $m" "$(printf '%s/logs/learner_%02d.log' "$out" "$m")" \
-    "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" --run-id "$run_id" --out "$out" --rejoin-timeout 0
+    "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" --rejoin-timeout 0
 done
 # tee ignores SIGINT, so Ctrl-C cannot cut off the sim's last words.
 "$sim_bin" "${sim_args[@]}" 2> >(trap '' INT TERM; exec tee "$out/logs/sim.log" >&2) &

@@ -9,6 +9,9 @@
 #                    (run_local.sh prints it), e.g.
 #                    'udpm://239.255.76.67:7731?ttl=1'   (required)
 #   --run-id ID      join only this run (default: the first announced)
+#   --key-file FILE  the run's key (the same file as the sim's, copied here
+#                    with mode 0600); required for ttl=1 unless --insecure
+#   --insecure       join a ttl=1 run without a key (isolated networks only)
 #   --out DIR        folder for these members' files (default:
 #                    runs/members-<A>-<B>-<time>)
 #   --resume         start each member from its checkpoint in DIR, if any
@@ -21,7 +24,7 @@ set -uo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="${HBF_BUILD_DIR:-$root/build}"
-members=""; url=""; run_id=0; out=""; resume=(); rejoin=()
+members=""; url=""; run_id=0; out=""; resume=(); rejoin=(); auth=()
 die() { echo "run_members.sh: $*" >&2; exit 2; }
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 while [ $# -gt 0 ]; do
@@ -29,6 +32,8 @@ while [ $# -gt 0 ]; do
     --members) [ $# -ge 2 ] || die "--members needs a value"; members=$2; shift ;;
     --lcm-url) [ $# -ge 2 ] || die "--lcm-url needs a value"; url=$2; shift ;;
     --run-id) [ $# -ge 2 ] || die "--run-id needs a value"; run_id=$2; shift ;;
+    --key-file) [ $# -ge 2 ] || die "--key-file needs a value"; auth+=(--key-file "$2"); shift ;;
+    --insecure) auth+=(--insecure) ;;
     --out) [ $# -ge 2 ] || die "--out needs a value"; out=$2; shift ;;
     --resume) resume=(--resume) ;;
     --rejoin-timeout) [ $# -ge 2 ] || die "--rejoin-timeout needs a value"; rejoin=(--rejoin-timeout "$2"); shift ;;
@@ -45,6 +50,8 @@ first=${BASH_REMATCH[1]}; last=${BASH_REMATCH[2]:-$first}
 [ "$first" -le "$last" ] && [ "$last" -lt 64 ] || die "--members $members: ids are 0..63, A <= B"
 [[ "$run_id" =~ ^[0-9]+$ ]] || die "--run-id must be a number"
 case "$url" in
+  udpm://*ttl=1*)
+    [ "${#auth[@]}" -gt 0 ] || die "a ttl=1 run needs its run key: --key-file FILE (the sim's, made with 'hbf-keygen FILE'), or --insecure on an isolated network" ;;
   udpm://*ttl=0*) echo "run_members.sh: warning: ttl=0 keeps traffic on this host; use ttl=1 to reach another machine" >&2 ;;
 esac
 learner="$build_dir/learner/hbf-learner"
@@ -59,7 +66,7 @@ mkdir -p "$out/logs" || exit 1
 
 pids=()
 for m in $(seq "$first" "$last"); do
-  "$learner" --member "$m" --lcm-url "$url" --run-id "$run_id" --out "$out" \
+  "$learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" \
     "${resume[@]}" "${rejoin[@]}" >"$(printf '%s/logs/learner_%02d.log' "$out" "$m")" 2>&1 &
   pids+=($!)
 done

@@ -8,6 +8,7 @@
 #include "common/channels.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
+#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "common/signals.h"
 #include "learner/learner_process.h"
@@ -27,6 +28,10 @@ int main(int argc, char** argv) {
                              po::value<std::string>(&options.lcm_url)
                                  ->default_value(hbf::kDefaultLcmUrl),
                              "LCM URL of the run")(
+        "key-file", po::value<std::string>(&options.key_file),
+        "run key file (hbf-keygen FILE; required for ttl=1 unless --insecure)")(
+        "insecure", po::bool_switch(&options.insecure),
+        "run a ttl=1 URL without a key (isolated networks only; warns)")(
         "recv-buf-size",
         po::value<int>(&options.recv_buf_size)->default_value(0),
         "udpm receive buffer, bytes (0 = default)")(
@@ -61,6 +66,8 @@ int main(int argc, char** argv) {
                              std::to_string(hbf::kMaxMembers - 1));
     }
     hbf::ValidateLcmUrl(options.lcm_url);
+    // The key file and the ttl=1 policy, before anything starts.
+    hbf::ResolveRunKey(options.lcm_url, options.key_file, options.insecure);
     hbf::InstallStopHandlers();
     hbf::LearnerProcess learner(options);
     return learner.Run();

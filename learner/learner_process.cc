@@ -594,6 +594,8 @@ int LearnerProcess::Impl::Run() {
                                   options_.recv_buf_size > 0
                                       ? options_.recv_buf_size
                                       : kDefaultReceiveBufferBytes);
+  ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
+                  "[learner " + std::to_string(options_.member) + "]");
   JoinRun();
   if (!joined_) return kExitStopped;
   if (!ClaimMember()) return kExitStopped;
@@ -691,7 +693,7 @@ int LearnerProcess::Impl::Run() {
                "non-finite, %lld ignored, %lld step gaps, %lld proposals "
                "repeated, %lld backlog steps caught up (%lld updates "
                "dropped), %d rejoins; bus: %lld undecodable, %lld "
-               "foreign-run, %lld publish errors%s\n",
+               "foreign-run, %lld unauthenticated, %lld publish errors%s\n",
                options_.member, outcome.reason.c_str(),
                static_cast<long long>(agent_->stats().transitions),
                static_cast<long long>(agent_->stats().updates),
@@ -706,6 +708,7 @@ int LearnerProcess::Impl::Run() {
                contact_->rejoins(),
                static_cast<long long>(bus_->counters().decode_errors.load()),
                static_cast<long long>(bus_->counters().foreign_run.load()),
+               static_cast<long long>(bus_->counters().unauthenticated.load()),
                static_cast<long long>(bus_->counters().publish_errors.load()),
                bus_->counters().publish_errors.load() > 0
                    ? (" (last: " + bus_->LastPublishError() + ")").c_str()

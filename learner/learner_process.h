@@ -10,6 +10,8 @@ namespace hbf {
 /// from the run's announcement ([ddpg] and [member.N] of the config).
 struct LearnerOptions {
   std::string lcm_url;        // must match the sim's
+  std::string key_file;       // the run key ("" = none; docs/security.md)
+  bool insecure = false;      // ttl=1 without a key, explicitly
   int recv_buf_size = 0;      // 0 = hbf's default
   int member = -1;            // member id, 0..N-1
   int64_t run_id = 0;         // 0 = join the first run announced

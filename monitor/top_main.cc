@@ -11,6 +11,7 @@
 #include "common/lcm_url.h"
 #include "common/number_parse.h"
 #include "common/process_main.h"
+#include "common/run_key_policy.h"
 #include "monitor/top_process.h"
 
 namespace po = boost::program_options;
@@ -26,6 +27,10 @@ int main(int argc, char** argv) {
         po::value<std::string>(&options.url)
             ->default_value(hbf::kDefaultLcmUrl),
         "LCM URL of the run (run_local.sh prints it)")(
+        "key-file", po::value<std::string>(&options.key_file),
+        "run key file (hbf-keygen FILE; required for ttl=1 unless --insecure)")(
+        "insecure", po::bool_switch(&options.insecure),
+        "run a ttl=1 URL without a key (isolated networks only; warns)")(
         "run-id", po::value<int64_t>(&options.run_id)->default_value(0),
         "the run to follow (0 = the first announced, then the next)")(
         "interval", po::value<double>(&options.interval_s)->default_value(0.25),
@@ -42,6 +47,8 @@ int main(int argc, char** argv) {
       throw hbf::ConfigError(std::string("command line: ") + e.what());
     }
     hbf::ValidateLcmUrl(options.url);
+    // The key file and the ttl=1 policy, before anything starts.
+    hbf::ResolveRunKey(options.url, options.key_file, options.insecure);
     if (!std::isfinite(options.interval_s) || options.interval_s < 0.05 ||
         options.interval_s > 10) {
       throw hbf::ConfigError("--interval " +

@@ -31,6 +31,7 @@ void Feed(LcmBus* bus, const std::string& channel, MonitorState* state,
 int RunTop(const TopOptions& options) {
   InstallStopHandlers();
   LcmBus bus(options.url);
+  ConfigureRunKey(&bus, options.key_file, options.insecure, "[hbf-top]");
   MonitorState state(options.run_id);
   Feed(&bus, kRunChannel, &state, &MonitorState::OnAnnounce);
   Feed(&bus, kActionChannel, &state, &MonitorState::OnAction);

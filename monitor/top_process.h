@@ -8,6 +8,8 @@ namespace hbf {
 /// The command line of hbf-top.
 struct TopOptions {
   std::string url;           // LCM URL to listen on
+  std::string key_file;      // the run key ("" = none; docs/security.md)
+  bool insecure = false;     // ttl=1 without a key, explicitly
   int64_t run_id = 0;        // the run to follow, 0 = the first announced
   double interval_s = 0.25;  // seconds between frames
 };

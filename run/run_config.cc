@@ -112,6 +112,12 @@ std::vector<ConfigKey> RunConfigKeys() {
               "write every executed action to actions.csv in the run "
               "folder"),
       StringKey("lcm.url", kDefaultLcmUrl, "LCM URL (each run its own port)"),
+      StringKey("lcm.key_file", "",
+                "run key file (hbf-keygen FILE): authenticates every "
+                "message; required for ttl=1 unless lcm.insecure"),
+      BoolKey("lcm.insecure", "false",
+              "run ttl=1 without authentication (isolated networks only; "
+              "every process warns)"),
       IntKey("lcm.recv_buf_size", std::to_string(kDefaultReceiveBufferBytes), 0,
              1 << 30, "kernel receive buffer asked for udpm sockets, bytes"),
       ChoiceKey("arbiter.strategy", "DC-ED-DC", StrategyPresetNames(),
@@ -214,6 +220,8 @@ RunConfig ResolveRunConfig(Settings* settings) {
     throw ConfigError(std::string("lcm.url: ") + e.what());
   }
   c.recv_buf_size = static_cast<int>(s.GetInt("lcm.recv_buf_size"));
+  c.key_file = s.GetString("lcm.key_file");
+  c.insecure = s.GetBool("lcm.insecure");
 
   // Strategy: the preset, then any stage key given explicitly.
   try {

@@ -47,6 +47,8 @@ struct RunConfig {
   bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
   // [lcm]
   std::string lcm_url;
+  std::string key_file;   // lcm.key_file: the run key ("" = none)
+  bool insecure = false;  // lcm.insecure: ttl=1 without a key
   int recv_buf_size = 0;
   // [arbiter]
   StrategyConfig strategy;

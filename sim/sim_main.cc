@@ -4,11 +4,13 @@
 //   hbf-sim --list-keys   prints every configuration key (TSV), exits
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/files.h"
 #include "common/process_main.h"
+#include "common/run_key_policy.h"
 #include "common/signals.h"
 #include "run/member_resources.h"
 #include "run/run_config.h"
@@ -47,6 +49,14 @@ int main(int argc, char** argv) {
       return hbf::kExitOk;
     }
     hbf::RunConfig config = hbf::ResolveRunConfig(&settings);
+    try {
+      // The key file and the ttl=1 policy, before anything starts (here,
+      // not in ResolveRunConfig: the learners resolve the announced
+      // configuration, whose key file path names a file of this host).
+      hbf::ResolveRunKey(config.lcm_url, config.key_file, config.insecure);
+    } catch (const std::invalid_argument& e) {
+      throw hbf::ConfigError(std::string("lcm.key_file: ") + e.what());
+    }
     // The environment must build too (e.g. the half-cheetah model loads),
     // and every member must fit in memory.
     const hbf::EnvSpec spec =

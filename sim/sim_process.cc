@@ -639,7 +639,8 @@ std::string SimProcess::Impl::PrintSummary() const {
   std::snprintf(text, sizeof(text),
                 "[sim] safe actions %lld, member-steps missing %lld, bad "
                 "actions %lld, stale actions %lld, steps resent %lld; bus: "
-                "%lld undecodable, %lld foreign-run, %lld publish errors\n",
+                "%lld undecodable, %lld foreign-run, %lld unauthenticated, "
+                "%lld publish errors\n",
                 static_cast<long long>(safe_actions_),
                 static_cast<long long>(missing_member_steps_),
                 static_cast<long long>(exchange_->bad_actions()),
@@ -647,6 +648,7 @@ std::string SimProcess::Impl::PrintSummary() const {
                 static_cast<long long>(exchange_->resent_steps()),
                 static_cast<long long>(bus_->counters().decode_errors.load()),
                 static_cast<long long>(bus_->counters().foreign_run.load()),
+                static_cast<long long>(bus_->counters().unauthenticated.load()),
                 static_cast<long long>(bus_->counters().publish_errors.load()));
   summary += text;
   if (realtime_) {
@@ -705,6 +707,7 @@ int SimProcess::Impl::Run() {
 
   if (config_.realtime) StartRealtime();
   bus_ = std::make_unique<LcmBus>(config_.lcm_url, config_.recv_buf_size);
+  ConfigureRunKey(bus_.get(), config_.key_file, config_.insecure, "[sim]");
   bus_->SetRunFilter(config_.run_id);
   PrepareRunFolder();
   if (config_.realtime) {

@@ -15,7 +15,7 @@ foreach(test multi_host_test learner_fault_test peer_loss_test
              packet_loss_test foreign_traffic_test bad_input_more_test
              ctrl_c_test frozen_test logger_test no_members_test
              full_disk_test bad_config_test network_fault_test
-             forged_lengths_test)
+             forged_lengths_test auth_traffic_test)
   hbf_test(${test} LIBS hbf_bus hbf_lcmtypes NETNS TIMEOUT 240
            LABELS reliability)
   add_dependencies(${test} ${HBF_RELIABILITY_DEPS})

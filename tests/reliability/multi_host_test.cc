@@ -13,8 +13,19 @@ using namespace hbf::testing;  // NOLINT(build/namespaces)
 
 constexpr const char* kGroup = "udpm://239.255.76.67:";
 
+// A run key in `dir` (one file: the test hosts share this file system, as
+// the same path on every host would, copied with mode 0600).
+std::string MakeKey(const std::string& dir) {
+  const std::string key = dir + "/run.key";
+  const auto made = RunCommand(Bin("common/hbf-keygen") + " " + key);
+  EXPECT_EQ(made.exit_code, 0) << made.output;
+  return key;
+}
+
+// Authenticated, as every ttl=1 run must be (docs/security.md).
 TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
   const std::string dir = FreshDir("multihost");
+  const std::string key = MakeKey(dir);
   const std::string flags = " --run.seed 3 --run.start_timeout_s 120";
   // The reference: everything in this test's own namespace (ttl=0).
   const auto single = RunCommand(LaunchLocal() + SmallRun(16, 400, 7811, 811) +
@@ -27,17 +38,20 @@ TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
   const std::string url = std::string(kGroup) + "7812?ttl=1";
   Background h2(hosts.In(2,
                          "launch_scripts/run_members.sh --members 6-10 "
-                         "--lcm-url '" +
-                             url + "' --run-id 812 --out " + dir + "/h2"),
+                         "--key-file " +
+                             key + " --lcm-url '" + url +
+                             "' --run-id 812 --out " + dir + "/h2"),
                 dir + "/h2.txt");
   Background h3(hosts.In(3,
                          "launch_scripts/run_members.sh --members 11-15 "
-                         "--lcm-url '" +
-                             url + "' --run-id 812 --out " + dir + "/h3"),
+                         "--key-file " +
+                             key + " --lcm-url '" + url +
+                             "' --run-id 812 --out " + dir + "/h3"),
                 dir + "/h3.txt");
-  const auto multi = RunCommand(
-      hosts.In(1, LaunchLocal() + SmallRun(16, 400, 7812, 812) + flags +
-                      " --ttl 1 --members 0-5 --run.out " + dir + "/multi"));
+  const auto multi =
+      RunCommand(hosts.In(1, LaunchLocal() + SmallRun(16, 400, 7812, 812) +
+                                 flags + " --ttl 1 --key-file " + key +
+                                 " --members 0-5 --run.out " + dir + "/multi"));
   ASSERT_EQ(multi.exit_code, 0) << multi.output;
   EXPECT_EQ(h2.Wait(60), 0) << h2.Output();
   EXPECT_EQ(h3.Wait(60), 0) << h3.Output();
@@ -57,6 +71,13 @@ TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
   // The remote members wrote their files on their own hosts' folders.
   EXPECT_GT(ReadCsv(dir + "/h2/learner_08.csv").size(), 1u);
   EXPECT_FALSE(ReadText(dir + "/h3/checkpoints/member_15.ckpt").empty());
+  // Every message was authenticated, none refused.
+  EXPECT_EQ(
+      SummaryValue(dir + "/multi/arbiter_summary.txt", "bus_unauthenticated"),
+      0);
+  EXPECT_EQ(
+      NumberAfter(ReadText(dir + "/h3/logs/learner_15.log"), "foreign-run, "),
+      0);
 }
 
 // Listens in hosts 1 and 2 while hbf-sim in host 1 announces a run (it
@@ -78,7 +99,8 @@ void CountAnnouncements(const TestHosts& hosts, const std::string& url,
       RunCommand(hosts.In(1, Bin("sim/hbf-sim") +
                                  " --config configs/pendulum/pendulum.ini "
                                  "--run.members 1 --run.start_timeout_s 2 "
-                                 "--run.progress false --lcm.url '" +
+                                 "--run.progress false --lcm.insecure true "
+                                 "--lcm.url '" +
                                  url + "' --run.out " + dir + "/run"));
   EXPECT_EQ(sim.exit_code, 1) << sim.output;
   EXPECT_TRUE(Contains(sim.output, "no arbiter joined")) << sim.output;
@@ -90,19 +112,21 @@ void CountAnnouncements(const TestHosts& hosts, const std::string& url,
 
 TEST(MultiHostTest, ARealtimeRunAcrossHostsHearsTheRemoteMembersInTime) {
   const std::string dir = FreshDir("multihost_realtime");
+  const std::string key = MakeKey(dir);
   TestHosts hosts(2, 13);
   ASSERT_TRUE(hosts.ok());
   const std::string url = std::string(kGroup) + "7813?ttl=1";
   Background h2(hosts.In(2,
                          "launch_scripts/run_members.sh --members 2-3 "
-                         "--lcm-url '" +
-                             url + "' --run-id 813 --out " + dir + "/h2"),
+                         "--key-file " +
+                             key + " --lcm-url '" + url +
+                             "' --run-id 813 --out " + dir + "/h2"),
                 dir + "/h2.txt");
-  const auto run = RunCommand(hosts.In(
-      1, LaunchLocal() + SmallRun(4, 1000, 7813, 813) +
-             " --run.mode realtime --run.time_scale 3"
-             " --run.start_timeout_s 120 --ttl 1 --members 0-1 --run.out " +
-             dir + "/run"));
+  const auto run = RunCommand(
+      hosts.In(1, LaunchLocal() + SmallRun(4, 1000, 7813, 813) +
+                      " --run.mode realtime --run.time_scale 3"
+                      " --run.start_timeout_s 120 --ttl 1 --key-file " +
+                      key + " --members 0-1 --run.out " + dir + "/run"));
   ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 4) << run.output;
   EXPECT_EQ(h2.Wait(60), 0) << h2.Output();
   // The remote members answered in time, as the local ones did: hardly a
@@ -147,7 +171,8 @@ TEST(MultiHostTest, TtlZeroStaysOnTheHostTtlOneReachesTheOthers) {
   RunCommand(hosts.In(1, Bin("sim/hbf-sim") +
                              " --config configs/pendulum/pendulum.ini "
                              "--run.members 1 --run.start_timeout_s 2 "
-                             "--run.progress false --lcm.url '" +
+                             "--run.progress false --lcm.insecure true "
+                             "--lcm.url '" +
                              kGroup + "7815?ttl=1' --run.out " + dir +
                              "/other_run"));
   ASSERT_EQ(other.Wait(20), 0);

@@ -74,12 +74,12 @@ TEST(NetworkFaultTest, AMemberThatCannotPublishSaysSoAndRecovers) {
   const std::string url = std::string(kGroup) + "7891?ttl=1";
   Background members(hosts.In(2,
                               "launch_scripts/run_members.sh --members 2-3 "
-                              "--lcm-url '" +
+                              "--insecure --lcm-url '" +
                                   url + "' --run-id 7891 --out " + h2),
                      dir + "/h2.txt");
   Background script(
       hosts.In(1, LaunchLocal() + SmallRun(4, 14000, 7891, 7891) + kPaced +
-                      " --ttl 1 --members 0-1"
+                      " --ttl 1 --insecure --members 0-1"
                       " --run.out " +
                       run),
       dir + "/script.txt");
@@ -130,7 +130,7 @@ TEST(NetworkFaultTest, AMemberThatCannotPublishSaysSoAndRecovers) {
   // they answered again.
   for (int m = 2; m <= 3; ++m) {
     const std::string log = LearnerLog(h2, m);
-    EXPECT_GT(NumberAfter(log, "foreign-run, "), 0) << log;
+    EXPECT_GT(NumberAfter(log, "unauthenticated, "), 0) << log;
     EXPECT_TRUE(Contains(log, "(last: Network is unreachable)")) << log;
     EXPECT_EQ(MissingAtTheEnd(run, m, 3), 0) << m;
     ExpectWellFormedCsv(LearnerCsv(h2, m), 3);
@@ -169,17 +169,17 @@ TEST(NetworkFaultTest, APartitionedMemberRejoinsAndOneCutOffIsReported) {
   const std::string url = std::string(kGroup) + "7893?ttl=1";
   Background h2(hosts.In(2,
                          "launch_scripts/run_members.sh --members 2-3 "
-                         "--lcm-url '" +
+                         "--insecure --lcm-url '" +
                              url + "' --run-id 7893 --out " + dir + "/h2"),
                 dir + "/h2.txt");
   Background h3(hosts.In(3,
                          "launch_scripts/run_members.sh --members 4 "
-                         "--lcm-url '" +
+                         "--insecure --lcm-url '" +
                              url + "' --run-id 7893 --out " + dir + "/h3"),
                 dir + "/h3.txt");
   Background script(
       hosts.In(1, LaunchLocal() + SmallRun(5, 14000, 7893, 7893) + kPaced +
-                      " --ttl 1 --members 0-1 --run.peer_timeout_s 2"
+                      " --ttl 1 --insecure --members 0-1 --run.peer_timeout_s 2"
                       " --run.out " +
                       run),
       dir + "/script.txt");

@@ -9,14 +9,18 @@
 #   * bench_decide and bench_member_updates: --help prints the usage and
 #     exits 0; a bad argument is an error naming it, exit 2;
 #   * hbf-top and python/hbf-plot: --help prints the usage and exits 0; a
-#     bad argument is an error naming it, exit 2.
+#     bad argument is an error naming it, exit 2;
+#   * hbf-keygen: --help prints the usage; it writes a 32-byte key of mode
+#     0600, refuses to overwrite it (exit 2) unless --force, and a reader
+#     (hbf-top --key-file) refuses a group-readable key naming chmod 600.
 #
-#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP
+#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN
 set -u
-src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP}
+src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN}
 bench_decide=${2:?}
 bench_member_updates=${3:?}
 hbf_top=${4:?}
+hbf_keygen=${5:?}
 failures=0
 out=$(mktemp) err=$(mktemp)
 trap 'rm -f "$out" "$err"' EXIT
@@ -58,8 +62,8 @@ missing_value() {
 for o in --speed --lcm-url --channels; do missing_value replay.sh "$o" some_run; done
 for o in --lcm-url -l --build-dir; do missing_value spy.sh "$o"; done
 missing_value setup.sh --build-dir
-for o in --port --ttl --members --build-dir --run.steps; do missing_value run_local.sh "$o"; done
-for o in --members --lcm-url --run-id --out --build-dir; do missing_value run_members.sh "$o"; done
+for o in --port --ttl --members --key-file --build-dir --run.steps; do missing_value run_local.sh "$o"; done
+for o in --members --lcm-url --run-id --key-file --out --build-dir; do missing_value run_members.sh "$o"; done
 
 # The benchmarks.
 if run 0 "$bench_decide" --help; then
@@ -90,6 +94,23 @@ fi
 run 2 "$hbf_top" --interval 0 && { grep -qF -- "--interval" "$err" || fail "hbf-top --interval 0: the error does not name --interval"; }
 run 2 "$hbf_top" --lcm-url && { grep -qF -- "lcm-url" "$err" || fail "hbf-top --lcm-url: the error does not name it"; }
 run 2 "$hbf_top" --no-such-option && { [ -s "$err" ] || fail "hbf-top --no-such-option: no error message"; }
+# hbf-keygen, and a reader of its key.
+if run 0 "$hbf_keygen" --help; then
+  grep -q "hbf-keygen FILE" "$out" || fail "hbf-keygen --help prints no usage"
+fi
+run 2 "$hbf_keygen" && { grep -q "hbf-keygen FILE" "$err" || fail "hbf-keygen without FILE: no usage on stderr"; }
+keydir=$(mktemp -d)
+if run 0 "$hbf_keygen" "$keydir/run.key"; then
+  [ "$(stat -c '%a %s' "$keydir/run.key")" = "600 32" ] || fail "hbf-keygen: the key is not 32 bytes of mode 600: $(stat -c '%a %s' "$keydir/run.key")"
+fi
+cp "$keydir/run.key" "$keydir/old.key"
+run 2 "$hbf_keygen" "$keydir/run.key" && { grep -q "refusing to overwrite" "$err" || fail "hbf-keygen over an existing key: no refusal"; }
+cmp -s "$keydir/run.key" "$keydir/old.key" || fail "hbf-keygen changed a key it refused to overwrite"
+run 0 "$hbf_keygen" --force "$keydir/run.key"
+cmp -s "$keydir/run.key" "$keydir/old.key" && fail "hbf-keygen --force wrote the same key"
+chmod 640 "$keydir/run.key"
+run 2 "$hbf_top" --key-file "$keydir/run.key" && { grep -qF "chmod 600" "$err" || fail "hbf-top with a group-readable key: the error does not say chmod 600"; }
+rm -rf "$keydir"
 hbf_plot=$src/python/hbf-plot
 if run 0 "$hbf_plot" --help; then
   grep -q "hbf-plot RUN_FOLDER" "$out" || fail "hbf-plot --help prints no usage"
@@ -101,4 +122,4 @@ if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1
 fi
-echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks, hbf-top, hbf-plot)"
+echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks, hbf-top, hbf-keygen, hbf-plot)"
