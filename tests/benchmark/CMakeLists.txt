@@ -1,4 +1,5 @@
 # Benchmarks: executables that print figures; never timed tests.
+add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(learner)
 add_subdirectory(arbiter)

@@ -3,7 +3,9 @@
 # namespace:
 #   1. the per-step overhead of messaging and arbitration alone: 16 pendulum
 #      members that answer at once without training (learning off), without
-#      and with the kernel-side channel filter (HBF_KERNEL_FILTER);
+#      and with the kernel-side channel filter (HBF_KERNEL_FILTER), then
+#      with the filter and a run key (authenticated traffic: every message
+#      signed and verified, docs/security.md);
 #   2. environment steps per second of the 16-member good pendulum group,
 #      training, after the 1000-step warm-up;
 #   3. the compute bound of one step (bench_member_updates: every member's
@@ -12,23 +14,26 @@
 #      members' own CPU time in updates during step 2 (learner_NN.csv).
 #
 #   tests/benchmark/whole/bench_ensemble.sh [--steps N] [--config FILE]
-#                                           [--build-dir DIR]
+#                                           [--build-dir DIR] [--overhead-only]
+#   --overhead-only  stage 1 only
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
 build="${HBF_BUILD_DIR:-$root/build}"
 steps=1500
+overhead_only=()
 config="$root/configs/pendulum/good.ini"
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift ;;
     --config) config=$2; shift ;;
     --build-dir) build=$2; shift ;;
+    --overhead-only) overhead_only=(--overhead-only) ;;
     *) echo "bench_ensemble.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
 done
 if [ -z "${HBF_IN_NETNS:-}" ]; then
-  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --config "$config" --build-dir "$build"
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --config "$config" --build-dir "$build" "${overhead_only[@]}"
 fi
 export HBF_BUILD_DIR=$build
 out=$(mktemp -d)
@@ -57,6 +62,13 @@ for filter in 0 1; do
   read -r ms count < <(per_step "$out/overhead$filter/episodes.csv" 0)
   echo "overhead (kernel filter $([ $filter = 1 ] && echo on || echo off)): $ms ms per step over $count steps"
 done
+"$build/common/hbf-keygen" "$out/run.key" > /dev/null
+"$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 --key-file "$out/run.key" \
+  --run.out "$out/overhead_auth" --run.progress false "${off_args[@]}" \
+  > "$out/overhead_auth.log" 2>&1
+read -r ms count < <(per_step "$out/overhead_auth/episodes.csv" 0)
+echo "overhead (kernel filter on, authenticated): $ms ms per step over $count steps"
+[ "${#overhead_only[@]}" -gt 0 ] && exit 0
 
 echo "== 2. $n training members ($(basename "$config")), after the warm-up"
 "$root/launch_scripts/run_local.sh" "$config" --run.steps $((1000 + steps)) \
