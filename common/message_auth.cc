@@ -69,6 +69,8 @@ MessageSigner::MessageSigner(const RunKey& key, uint64_t sender_id)
   InitSodium();
 }
 
+MessageSigner::~MessageSigner() { sodium_memzero(key_.data(), key_.size()); }
+
 void MessageSigner::Sign(const std::string& channel,
                          std::vector<uint8_t>* bytes) {
   const size_t start = bytes->size();
@@ -83,6 +85,10 @@ void MessageSigner::Sign(const std::string& channel,
 
 MessageVerifier::MessageVerifier(const RunKey& key) : key_(key) {
   InitSodium();
+}
+
+MessageVerifier::~MessageVerifier() {
+  sodium_memzero(key_.data(), key_.size());
 }
 
 AuthVerdict MessageVerifier::Verify(const std::string& channel,

@@ -46,6 +46,10 @@ class MessageSigner {
  public:
   /// A signer with `key`, as sender `sender_id` (a random one per bus).
   MessageSigner(const RunKey& key, uint64_t sender_id);
+  /// Wipes its copy of the key.
+  ~MessageSigner();
+  MessageSigner(const MessageSigner&) = delete;
+  MessageSigner& operator=(const MessageSigner&) = delete;
 
   /// Appends the trailer for `channel` to the encoded message in `bytes`.
   void Sign(const std::string& channel, std::vector<uint8_t>* bytes);
@@ -88,6 +92,10 @@ std::string DescribeAuth(const AuthVerdict& verdict);
 class MessageVerifier {
  public:
   explicit MessageVerifier(const RunKey& key);
+  /// Wipes its copy of the key.
+  ~MessageVerifier();
+  MessageVerifier(const MessageVerifier&) = delete;
+  MessageVerifier& operator=(const MessageVerifier&) = delete;
 
   /// Checks `size` bytes at `data` received on `channel`; on success
   /// records the sequence. Never reads outside [data, data + size), never

@@ -2,6 +2,7 @@
 #include "common/message_auth.h"
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,29 @@ TEST(MessageAuthTest, SignedMessageVerifiesAndStillDecodes) {
             static_cast<int>(plain));
   EXPECT_EQ(decoded.step, 9);
   EXPECT_EQ(decoded.action[1], -1.f);
+}
+
+TEST(MessageAuthTest, TheTrailerIsTheDocumentedFormat) {
+  // docs/protocol.md, "Authentication trailer"; the MAC computed apart
+  // with Python's hashlib.blake2b(length + channel + bytes, key=key,
+  // digest_size=16), an implementation independent of libsodium.
+  MessageSigner signer(KeyOf(1), 0x1234);
+  std::vector<uint8_t> bytes(40);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<uint8_t>(i);
+  signer.Sign("HBF_ACTION", &bytes);
+  ASSERT_EQ(bytes.size(), 40 + kAuthTrailerBytes);
+  const uint8_t* trailer = bytes.data() + 40;
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(trailer), 4), "HBA1");
+  const std::vector<uint8_t> ids(trailer + 4, trailer + 20);
+  EXPECT_EQ(ids, (std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 0x12, 0x34, 0, 0, 0, 0,
+                                       0, 0, 0, 1}));
+  std::string mac;
+  for (size_t i = 20; i < kAuthTrailerBytes; ++i) {
+    char hex[3];
+    std::snprintf(hex, sizeof(hex), "%02x", trailer[i]);
+    mac += hex;
+  }
+  EXPECT_EQ(mac, "3ed67dc3d9adbff7ffb5bbdeee888ae3");
 }
 
 TEST(MessageAuthTest, WrongKeyIsRefused) {

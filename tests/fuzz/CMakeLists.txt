@@ -7,7 +7,9 @@
 # * -DHBF_FUZZ=ON with clang: fuzz_<target>, the libFuzzer binary, with
 #   AddressSanitizer and UndefinedBehaviorSanitizer (tests/fuzz/fuzz.sh
 #   builds and runs them).
-set(HBF_FUZZ_TARGETS bus_receive checkpoint lcm_log proposal_csv settings)
+set(HBF_FUZZ_TARGETS auth_verify bus_receive checkpoint lcm_log proposal_csv
+    settings)
+set(HBF_FUZZ_LIBS_auth_verify hbf_bus)
 set(HBF_FUZZ_LIBS_bus_receive hbf_bus hbf_lcmtypes)
 set(HBF_FUZZ_LIBS_checkpoint hbf_learner)
 set(HBF_FUZZ_LIBS_lcm_log hbf_arbiter_offline)

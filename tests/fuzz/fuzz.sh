@@ -18,7 +18,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 die() { echo "fuzz.sh: $*" >&2; exit 2; }
-all=(bus_receive checkpoint lcm_log proposal_csv settings)
+all=(auth_verify bus_receive checkpoint lcm_log proposal_csv settings)
 build_dir="$root/build-fuzz"
 jobs=2
 seconds=""
