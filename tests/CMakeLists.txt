@@ -83,6 +83,12 @@ add_test(NAME doc_links_and_citations
                  "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_doc_links.py"
                  "${PROJECT_SOURCE_DIR}")
 
+# Every port a test's runs lock is that test file's own (run_local.sh's port
+# locks are shared by the host's network namespaces).
+add_test(NAME test_ports_check
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_test_ports.py"
+                 "${PROJECT_SOURCE_DIR}")
+
 # The include side of the layers (docs/architecture.md); the link side is
 # checked at configure time (cmake/HbfLayers.cmake).
 add_test(NAME layers_check

@@ -94,7 +94,7 @@ TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
   const std::string run = dir + "/run";
   // Member 1 is wide (256-256, 4 updates per step): its training takes a
   // good part of each period, which its proposals must not wait for.
-  Background script(LaunchLocal() + SmallRun(4, 2000, 7891, 7891) + Realtime() +
+  Background script(LaunchLocal() + SmallRun(4, 2000, 7901, 7901) + Realtime() +
                         " --member.1.layer1 256 --member.1.layer2 256"
                         " --run.out " +
                         run,
@@ -160,13 +160,13 @@ TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
 TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
   const std::string dir = FreshDir("realtime_sigstop");
   const std::string run = dir + "/run";
-  Background script(LaunchLocal() + SmallRun(4, 3000, 7892, 7892) + Realtime() +
+  Background script(LaunchLocal() + SmallRun(4, 3000, 7902, 7902) + Realtime() +
                         " --run.out " + run,
                     dir + "/script.txt");
   ASSERT_TRUE(
       WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 6; }, 90))
       << script.Output();
-  const auto pids = FindProcesses({"hbf-learner", "--member 2", "7892"});
+  const auto pids = FindProcesses({"hbf-learner", "--member 2", "7902"});
   ASSERT_EQ(pids.size(), 1u);
   const size_t ticks_before = ReadCsv(run + "/ticks.csv").size();
   ASSERT_EQ(kill(pids[0], SIGSTOP), 0);
@@ -217,13 +217,13 @@ TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
 TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
   const std::string dir = FreshDir("realtime_arbiter_stop");
   const std::string run = dir + "/run";
-  Background script(LaunchLocal() + SmallRun(4, 2000, 7893, 7893) + Realtime() +
+  Background script(LaunchLocal() + SmallRun(4, 2000, 7903, 7903) + Realtime() +
                         " --run.out " + run,
                     dir + "/script.txt");
   ASSERT_TRUE(
       WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 4; }, 90))
       << script.Output();
-  const auto pids = FindProcesses({"hbf-arbiter", "7893"});
+  const auto pids = FindProcesses({"hbf-arbiter", "7903"});
   ASSERT_EQ(pids.size(), 1u);
   // Twice 0.3 s without decisions (well below run.peer_timeout_s): the
   // plant goes on with held actions, and the decisions the arbiter makes

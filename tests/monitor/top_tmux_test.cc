@@ -77,7 +77,7 @@ std::map<int, std::vector<std::string>> MemberLines(const std::string& screen) {
 TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
   const std::string dir = FreshDir("top_tmux");
   const std::string run = dir + "/run";
-  const std::string url = "udpm://239.255.76.67:7841?ttl=0";
+  const std::string url = "udpm://239.255.76.67:7911?ttl=0";
   Tmux tmux(dir);
 
   // No run: it says it is waiting; Ctrl-C ends it with exit 0.
@@ -98,13 +98,13 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
   ASSERT_TRUE(WaitFor(
       [&] { return Contains(tmux.Capture("top"), "waiting for a run"); }, 10));
   Background script(
-      LaunchLocal() + SmallRun(4, 12000, 7841, 841) + " --run.out " + run,
+      LaunchLocal() + SmallRun(4, 12000, 7911, 911) + " --run.out " + run,
       dir + "/script.txt");
   std::string screen;
   ASSERT_TRUE(WaitFor(
       [&] {
         screen = tmux.Capture("top");
-        return Contains(screen, "run 841 | pendulum | DC-ED-DC | 4 members") &&
+        return Contains(screen, "run 911 | pendulum | DC-ED-DC | 4 members") &&
                Contains(screen, "running |") &&
                MemberLines(screen).size() == 4 &&
                MemberLines(screen)[1].size() > 2 &&
@@ -117,7 +117,7 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
   }
 
   // Member 1 killed mid-run: shown as not alive, the others go on.
-  const auto pids = FindProcesses({"hbf-learner", "--member 1", "7841"});
+  const auto pids = FindProcesses({"hbf-learner", "--member 1", "7911"});
   ASSERT_EQ(pids.size(), 1u);
   ASSERT_EQ(kill(pids[0], SIGKILL), 0);
   ASSERT_TRUE(WaitFor(

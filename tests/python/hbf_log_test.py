@@ -34,7 +34,7 @@ class HbfLogTest(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="hbf_log_test.")
         cls.run_dir = os.path.join(cls.tmp, "run")
-        make_run(cls.run_dir, 7851, 851, log=True)
+        make_run(cls.run_dir, 7921, 921, log=True)
         cls.log = os.path.join(cls.run_dir, "run.lcmlog")
         cls.events = list(hbf_log.read(cls.log))
 
@@ -104,7 +104,7 @@ class HbfLogTest(unittest.TestCase):
             self.assertEqual(m.learning_steps, int(row["learning_steps"]))
         announce = next(e.message for e in self.events
                         if e.channel == "HBF_RUN")
-        self.assertEqual(announce.run_id, 851)
+        self.assertEqual(announce.run_id, 921)
         self.assertEqual(announce.num_members, 4)
         self.assertEqual(announce.env, "pendulum")
         self.assertIn("members = 4", announce.config_text)

@@ -26,7 +26,7 @@ class HbfPlotTest(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="hbf_plot_test.")
         cls.run_dir = os.path.join(cls.tmp, "run")
-        cls.script_output = make_run(cls.run_dir, 7852, 852)
+        cls.script_output = make_run(cls.run_dir, 7922, 922)
 
     @classmethod
     def tearDownClass(cls):

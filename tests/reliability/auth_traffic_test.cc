@@ -67,14 +67,14 @@ TEST(AuthTrafficTest, ForgedAndReplayedMessagesAreRefusedAndChangeNothing) {
   const std::string common = " --run.seed 5";
   // The undisturbed reference runs without a key: authentication changes
   // nothing in a run.
-  Background reference(LaunchLocal() + SmallRun(4, 2500, 7861, 861) + common +
+  Background reference(LaunchLocal() + SmallRun(4, 2500, 7931, 931) + common +
                            " --run.out " + dir + "/reference",
                        dir + "/reference.txt");
-  Background target(LaunchLocal() + SmallRun(4, 2500, 7862, 862) + common +
+  Background target(LaunchLocal() + SmallRun(4, 2500, 7932, 932) + common +
                         " --log --key-file " + key + " --run.out " + dir +
                         "/target",
                     dir + "/target.txt");
-  const std::string url = "udpm://239.255.76.67:7862?ttl=0";
+  const std::string url = "udpm://239.255.76.67:7932?ttl=0";
 
   // A recorder without the key captures the run's datagrams as they
   // travel, to replay them later.
@@ -92,7 +92,7 @@ TEST(AuthTrafficTest, ForgedAndReplayedMessagesAreRefusedAndChangeNothing) {
   bool have_step = false;
   watcher.Subscribe<step_t>("HBF_STEP",
                             [&](const step_t& msg, const std::string&) {
-                              if (msg.run_id != 862 || msg.step <= current)
+                              if (msg.run_id != 932 || msg.step <= current)
                                 return;
                               current = msg.step;
                               if (!have_step && msg.needs_action) {
@@ -117,8 +117,8 @@ TEST(AuthTrafficTest, ForgedAndReplayedMessagesAreRefusedAndChangeNothing) {
   int rounds = 0;
   for (; rounds < kEach && target.Running(); ++rounds) {
     watcher.HandlePending();
-    Forge(&stranger, 862, current, seen_step);
-    Forge(&wrong, 862, current, seen_step);
+    Forge(&stranger, 932, current, seen_step);
+    Forge(&wrong, 932, current, seen_step);
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
   ASSERT_EQ(rounds, kEach) << "the run ended early: " << target.Output();
@@ -168,7 +168,7 @@ TEST(AuthTrafficTest, ForgedAndReplayedMessagesAreRefusedAndChangeNothing) {
 
 TEST(AuthTrafficTest, TtlOneNeedsAKeyOrAnExplicitInsecureRun) {
   const std::string dir = FreshDir("auth_ttl");
-  const std::string run = SmallRun(2, 300, 7864, 864) + " --ttl 1";
+  const std::string run = SmallRun(2, 300, 7934, 934) + " --ttl 1";
   const auto refused =
       RunCommand(LaunchLocal() + run + " --run.out " + dir + "/nokey");
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
@@ -176,7 +176,7 @@ TEST(AuthTrafficTest, TtlOneNeedsAKeyOrAnExplicitInsecureRun) {
   EXPECT_TRUE(Contains(refused.output, "--key-file FILE")) << refused.output;
   EXPECT_NE(access((dir + "/nokey").c_str(), F_OK), 0);
   // Each process refuses by itself too.
-  const std::string lan = " --lcm-url 'udpm://239.255.76.67:7865?ttl=1'";
+  const std::string lan = " --lcm-url 'udpm://239.255.76.67:7935?ttl=1'";
   for (const std::string& process :
        {Bin("learner/hbf-learner") + " --member 0" + lan,
         Bin("arbiter/hbf-arbiter") + lan, Bin("monitor/hbf-top") + lan,

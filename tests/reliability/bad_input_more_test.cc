@@ -68,7 +68,7 @@ TEST(BadInputMoreTest, CheckpointsThatDoNotFitOrCannotBeRead) {
   // run goes on without them (exit 4) and says so.
   const std::string run = dir + "/run";
   const auto script =
-      RunCommand(LaunchLocal() + SmallRun(3, 200, 7861, 861) +
+      RunCommand(LaunchLocal() + SmallRun(3, 200, 7941, 941) +
                  " --run.start_timeout_s 3 --member.1.checkpoint " + dir +
                  "/truncated.ckpt --member.2.checkpoint " + dir +
                  "/garbage.ckpt --run.out " + run);
@@ -86,7 +86,7 @@ TEST(BadInputMoreTest, CheckpointsThatDoNotFitOrCannotBeRead) {
   const std::string cheetah = dir + "/cheetah";
   const auto strict = RunCommand(
       LaunchLocal() +
-      "configs/half_cheetah/half_cheetah.ini --strict --port 7862 "
+      "configs/half_cheetah/half_cheetah.ini --strict --port 7942 "
       "--run.members 2 "
       "--run.max_episodes 1 --run.start_timeout_s 3 --member.0.layer1 32 "
       "--member.0.layer2 32 --member.1.layer1 32 --member.1.layer2 32 "
@@ -103,7 +103,7 @@ TEST(BadInputMoreTest, CheckpointsThatDoNotFitOrCannotBeRead) {
 TEST(BadInputMoreTest, TruncatedLogsAndBadActionFiles) {
   const std::string dir = FreshDir("badfiles");
   // A real log, cut in the middle of an event.
-  const auto script = RunCommand(LaunchLocal() + SmallRun(2, 100, 7863, 863) +
+  const auto script = RunCommand(LaunchLocal() + SmallRun(2, 100, 7943, 943) +
                                  " --log --run.out " + dir + "/run");
   ASSERT_EQ(script.exit_code, 0) << script.output;
   const std::string log = dir + "/run/run.lcmlog";

@@ -23,7 +23,7 @@ using namespace hbf::testing;  // NOLINT(build/namespaces)
 
 TEST(DivergenceTest, NanMemberIsExcludedAndEveryActionStaysFinite) {
   const std::string dir = FreshDir("divergence");
-  const std::string run_flags = SmallRun(4, 1200, 7841, 841);
+  const std::string run_flags = SmallRun(4, 1200, 7951, 951);
 
   // The member's configuration exactly as the run resolves it, so that the
   // checkpoint's fingerprint matches what hbf-learner builds.

@@ -115,15 +115,15 @@ TEST(MultiHostTest, ARealtimeRunAcrossHostsHearsTheRemoteMembersInTime) {
   const std::string key = MakeKey(dir);
   TestHosts hosts(2, 13);
   ASSERT_TRUE(hosts.ok());
-  const std::string url = std::string(kGroup) + "7813?ttl=1";
+  const std::string url = std::string(kGroup) + "7817?ttl=1";
   Background h2(hosts.In(2,
                          "launch_scripts/run_members.sh --members 2-3 "
                          "--key-file " +
                              key + " --lcm-url '" + url +
-                             "' --run-id 813 --out " + dir + "/h2"),
+                             "' --run-id 817 --out " + dir + "/h2"),
                 dir + "/h2.txt");
   const auto run = RunCommand(
-      hosts.In(1, LaunchLocal() + SmallRun(4, 1000, 7813, 813) +
+      hosts.In(1, LaunchLocal() + SmallRun(4, 1000, 7817, 817) +
                       " --run.mode realtime --run.time_scale 3"
                       " --run.start_timeout_s 120 --ttl 1 --key-file " +
                       key + " --members 0-1 --run.out " + dir + "/run"));

@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Every LCM port a test's runs take is that test file's own.
+
+run_local.sh holds a run's port with a lock file shared by the whole host
+(network namespaces included), so two test files that name the same port
+collide when ctest runs them at once: one of them is refused ("port ... is
+in use by another hbf run on this host"). This check lists every port a
+test hands to run_local.sh (`--port P`, `SmallRun(n, steps, P, ...)`,
+`make_run(dir, P`, the reliability helpers) and fails when one appears in
+more than one file. (URLs named only to be refused or parsed take no lock.)
+
+    check_test_ports.py REPOSITORY
+"""
+
+import collections
+import os
+import re
+import sys
+
+PATTERNS = [
+    re.compile(r"--port (\d{4,5})\b"),
+    re.compile(r"SmallRun\(\d+, \d+, (\d{4,5}),"),
+    re.compile(r"make_run\([^,]+, (\d{4,5})\b"),
+    re.compile(r"StopWithFirst\(\"[^\"]*\", (\d{4,5}),"),
+    re.compile(r"KillDuringRun\(dir, (\d{4,5}),"),
+]
+
+
+def main():
+    root = sys.argv[1] if len(sys.argv) > 1 else "."
+    users = collections.defaultdict(set)
+    for folder, _, files in os.walk(os.path.join(root, "tests")):
+        for name in files:
+            if not name.endswith((".cc", ".h", ".py", ".sh")):
+                continue
+            path = os.path.join(folder, name)
+            with open(path, errors="replace") as f:
+                text = f.read()
+            for pattern in PATTERNS:
+                for port in pattern.findall(text):
+                    users[int(port)].add(os.path.relpath(path, root))
+    shared = {p: sorted(f) for p, f in users.items() if len(f) > 1}
+    for port, files in sorted(shared.items()):
+        print("port %d is named by %s" % (port, ", ".join(files)))
+    if shared:
+        print("%d port(s) shared between test files: give each file its own"
+              % len(shared))
+        return 1
+    print("test ports: %d, none shared" % len(users))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
