@@ -7,7 +7,7 @@
 #                               [--section.key value ...]
 # options:
 #   --log            record every channel into <run>/run.lcmlog (hbf-logger)
-#   --port P         LCM port of the run (default: a free one in 7700-7999)
+#   --port P         LCM port of the run (default: a free one in 7700-7799; the tests lock 7800-7999)
 #   --ttl 0|1        0 = this host only (default); 1 = learners on the LAN
 #                    (needs --key-file, or --insecure)
 #   --key-file FILE  run key (hbf-keygen FILE): every process signs and
@@ -83,10 +83,10 @@ if [ -n "$port" ]; then
   take_port "$port" || die "port $port is in use by another hbf run on this host"
 else
   for _ in $(seq 1 300); do
-    candidate=$((7700 + RANDOM % 300))
+    candidate=$((7700 + RANDOM % 100))
     if take_port "$candidate"; then port=$candidate; break; fi
   done
-  [ -n "$port" ] || { echo "run_local.sh: no free port in 7700-7999" >&2; exit 1; }
+  [ -n "$port" ] || { echo "run_local.sh: no free port in 7700-7799" >&2; exit 1; }
 fi
 url="udpm://239.255.76.67:$port?ttl=$ttl"
 

@@ -7,7 +7,8 @@ collide when ctest runs them at once: one of them is refused ("port ... is
 in use by another hbf run on this host"). This check lists every port a
 test hands to run_local.sh (`--port P`, `SmallRun(n, steps, P, ...)`,
 `make_run(dir, P`, the reliability helpers) and fails when one appears in
-more than one file. (URLs named only to be refused or parsed take no lock.)
+more than one file, or lies in the range run_local.sh picks from by itself
+(7700-7799). (URLs named only to be refused or parsed take no lock.)
 
     check_test_ports.py REPOSITORY
 """
@@ -16,6 +17,8 @@ import collections
 import os
 import re
 import sys
+
+AUTOMATIC = (7700, 7799)  # launch_scripts/run_local.sh without --port
 
 PATTERNS = [
     re.compile(r"--port (\d{4,5})\b"),
@@ -42,9 +45,16 @@ def main():
     shared = {p: sorted(f) for p, f in users.items() if len(f) > 1}
     for port, files in sorted(shared.items()):
         print("port %d is named by %s" % (port, ", ".join(files)))
-    if shared:
-        print("%d port(s) shared between test files: give each file its own"
-              % len(shared))
+    # run_local.sh picks its own ports in 7700-7799: a fixed one there could
+    # be taken by a test that lets it choose.
+    automatic = sorted(p for p in users if AUTOMATIC[0] <= p <= AUTOMATIC[1])
+    for port in automatic:
+        print("port %d (%s) is in run_local.sh's automatic range %d-%d"
+              % (port, ", ".join(sorted(users[port])), *AUTOMATIC))
+    if shared or automatic:
+        print("%d port(s) shared between test files, %d in the automatic "
+              "range: give each file its own, in 7800-7999"
+              % (len(shared), len(automatic)))
         return 1
     print("test ports: %d, none shared" % len(users))
     return 0
