@@ -21,7 +21,6 @@ class LatencyRecord {
   void Add(int64_t us) { samples_.push_back(us); }
   void Clear() { samples_.clear(); }
   int64_t count() const { return static_cast<int64_t>(samples_.size()); }
-  const std::vector<int64_t>& samples() const { return samples_; }
 
   /// The sample at quantile `q` in [0, 1] by nearest rank; 0 when empty.
   int64_t Quantile(double q) const;

@@ -66,17 +66,23 @@ void RealtimeReport::OnTick(int64_t step, int64_t episode, bool test,
     episode_missed_++;
     missed_++;
   }
-  tick_rows_.push_back({std::to_string(step), std::to_string(episode),
-                        test ? "1" : "0", std::to_string(lateness_us),
-                        std::to_string(latency_us), ActionSourceName(source)});
+  ticks_of_episode_.push_back(
+      {step, episode, test, lateness_us, latency_us, source});
 }
 
 void RealtimeReport::EndEpisode(int64_t episode, bool test,
                                 const std::vector<MemberTiming>& members,
                                 int64_t skipped_ticks) {
   HBF_CHECK(static_cast<int>(members.size()) == n_);
-  ticks_csv_->WriteRows(tick_rows_);
-  tick_rows_.clear();
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(ticks_of_episode_.size());
+  for (const TickRow& t : ticks_of_episode_) {
+    rows.push_back({std::to_string(t.step), std::to_string(t.episode),
+                    t.test ? "1" : "0", std::to_string(t.lateness_us),
+                    std::to_string(t.latency_us), ActionSourceName(t.source)});
+  }
+  ticks_csv_->WriteRows(rows);
+  ticks_of_episode_.clear();
   int64_t late = 0;
   double share_min = n_ > 0 ? 1e300 : 1.0, share_sum = 0;
   for (int m = 0; m < n_; ++m) {

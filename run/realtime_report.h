@@ -61,8 +61,6 @@ class RealtimeReport {
   /// Missed deadlines, ticks and latency of the whole run.
   int64_t ticks() const { return ticks_; }
   int64_t missed() const { return missed_; }
-  const LatencyRecord& run_lateness() const { return run_lateness_; }
-  const LatencyRecord& run_latency() const { return run_latency_; }
   /// The p99 observation-to-action latency of the last kRecentTicks ticks
   /// that met their deadline (the progress line's).
   int64_t RecentLatencyP99() const;
@@ -76,7 +74,15 @@ class RealtimeReport {
   int n_;
   std::unique_ptr<CsvWriter> ticks_csv_;
   std::unique_ptr<CsvWriter> episodes_csv_;
-  std::vector<std::vector<std::string>> tick_rows_;
+  // The episode's ticks as numbers, formatted when it ends: nothing on the
+  // tick thread's path allocates strings.
+  struct TickRow {
+    int64_t step, episode;
+    bool test;
+    int64_t lateness_us, latency_us;
+    ActionSource source;
+  };
+  std::vector<TickRow> ticks_of_episode_;
   LatencyRecord episode_lateness_, episode_latency_;
   LatencyRecord run_lateness_, run_latency_;
   std::vector<int64_t> recent_latency_;  // a ring of kRecentTicks
