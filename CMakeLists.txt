@@ -61,6 +61,7 @@ add_subdirectory(sim)
 add_subdirectory(learner)
 add_subdirectory(arbiter)
 add_subdirectory(run)
+add_subdirectory(plant)
 add_subdirectory(monitor)
 hbf_check_layers()
 

@@ -17,6 +17,10 @@ inline constexpr const char* kEpisodeChannel = "HBF_EPISODE";
 inline constexpr const char* kRunEndChannel = "HBF_RUN_END";
 inline constexpr const char* kArbiterStatusChannel = "HBF_ARBITER_STATUS";
 inline constexpr const char* kCheckpointChannel = "HBF_CHECKPOINT";
+// The plant protocol (docs/plants.md): an environment as a process.
+inline constexpr const char* kPlantSpecChannel = "HBF_PLANT_SPEC";
+inline constexpr const char* kPlantCommandChannel = "HBF_PLANT_COMMAND";
+inline constexpr const char* kPlantStateChannel = "HBF_PLANT_STATE";
 inline constexpr const char* kProposalChannelPattern = "HBF_PROPOSAL_.*";
 inline constexpr const char* kLearnerStatusChannelPattern =
     "HBF_LEARNER_STATUS_.*";

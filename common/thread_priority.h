@@ -5,8 +5,10 @@
 namespace hbf {
 
 /// Real-time priorities of hbf's control threads (docs/real-time.md,
-/// "Scheduling"): the sim's tick thread above the arbiter above the
-/// learners' acting threads, all above every normal thread.
+/// "Scheduling"): a plant process's tick loop (the clock of the run) above
+/// the sim's tick thread above the arbiter above the learners' acting
+/// threads, all above every normal thread.
+constexpr int kPlantFifoPriority = 31;
 constexpr int kSimFifoPriority = 30;
 constexpr int kArbiterFifoPriority = 29;
 constexpr int kLearnerFifoPriority = 28;

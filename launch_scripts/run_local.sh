@@ -14,6 +14,9 @@
 #                    checks every message (lcm.key_file; docs/security.md)
 #   --insecure       a ttl=1 run without a key (lcm.insecure; isolated
 #                    networks only, every process warns)
+#   --plant ENV      the environment as a plant process of its own:
+#                    starts hbf-plant --env ENV and runs with run.env =
+#                    external (docs/plants.md)
 #   --members A-B    start only these members here (others may join from
 #                    another machine with run_members.sh)
 #   --strict         a failing learner or logger stops the whole run
@@ -40,6 +43,7 @@ port=""
 ttl=0
 members=""
 strict=0
+plant=""
 sim_args=()
 
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
@@ -53,6 +57,7 @@ while [ $# -gt 0 ]; do
     --key-file) [ $# -ge 2 ] || die "--key-file needs a value"; sim_args+=(--lcm.key_file "$2"); shift ;;
     --insecure) sim_args+=(--lcm.insecure true) ;;
     --members) [ $# -ge 2 ] || die "--members needs a value"; members=$2; shift ;;
+    --plant) [ $# -ge 2 ] || die "--plant needs a value"; plant=$2; shift ;;
     --strict) strict=1 ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -69,6 +74,14 @@ for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner common/hbf-logger; 
   [ -x "$build_dir/$b" ] || { echo "run_local.sh: $build_dir/$b is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
 done
 sim_bin="$build_dir/sim/hbf-sim"
+if [ -n "$plant" ]; then
+  [ -x "$build_dir/plant/hbf-plant" ] || { echo "run_local.sh: $build_dir/plant/hbf-plant is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
+  case " pendulum cart_pole cart_double_pole half_cheetah " in
+    *" $plant "*) ;;
+    *) die "--plant $plant: not a built-in environment (pendulum, cart_pole, cart_double_pole, half_cheetah)" ;;
+  esac
+  sim_args+=(--run.env external --plant.name "$plant")
+fi
 
 # A port of our own, held for the run's lifetime (concurrent runs on one host
 # must not hear each other: LCM 1.3.1 isolates runs by port, not by group).
@@ -201,6 +214,14 @@ if [ "$log" -eq 1 ]; then
   # hbf-logger, not Debian's lcm-logger: see docs/running.md, "Logging".
   start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" "${auth[@]}" --output "$out/run.lcmlog"
 fi
+if [ -n "$plant" ]; then
+  plant_args=(--env "$plant" --lcm-url "$url" "${auth[@]}")
+  [ "$(value run grl_compat)" = true ] && plant_args+=(--grl-compat)
+  model=$(value run half_cheetah_model)
+  [ -n "$model" ] && plant_args+=(--model "$model")
+  [ "$(value run realtime_priority)" = false ] && plant_args+=(--no-realtime-priority)
+  start plant "$out/logs/plant.log" "$build_dir/plant/hbf-plant" "${plant_args[@]}"
+fi
 start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out"
 # --rejoin-timeout 0: these members share the host with hbf-sim, and this
 # script sees the sim end; members of other hosts wait for a lost sim.
@@ -257,6 +278,13 @@ while [ -z "$sim_code" ]; do
         # first as often as not).
         if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
         ( sleep "$(awk -v t="$peer_timeout" 'BEGIN { print int(t) + 10 }')"; kill -TERM "$sim_pid" 2>/dev/null ) &
+        timer_pid=$! ;;
+      plant)
+        # As the arbiter: hbf-sim notices a lost plant within
+        # plant.timeout_s and records why; stop it if it does not.
+        echo "run_local.sh: plant exited with code $code; hbf-sim ends the run within plant.timeout_s" >&2
+        if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
+        ( sleep "$(awk -v t="$(value plant timeout_s)" 'BEGIN { print int(t) + 10 }')"; kill -TERM "$sim_pid" 2>/dev/null ) &
         timer_pid=$! ;;
       logger)
         # The run itself is not harmed: it goes on without a log (unless

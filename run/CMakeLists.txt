@@ -10,7 +10,8 @@
 #                    in, messages in and out, no bus): the sim's step exchange
 #                    and start gate, the real-time tick schedule, the
 #                    arbiter's proposal gathering, the
-#                    learner's step rules, silence and timers, outcomes.
+#                    learner's step rules, the plant session, silence and
+#                    timers, outcomes.
 #   hbf_joined_run   reading a run announcement (JoinedRun, MakeRunStrategy),
 #                    for the online processes and the offline replay. No bus.
 #   hbf_run          joining a run over the bus (RunWatcher).
@@ -27,6 +28,7 @@ add_library(hbf_protocol STATIC
   learner_steps.cc
   member_absence.cc
   member_claim.cc
+  plant_session.cc
   proposal_gathering.cc
   proposal_slots.cc
   publish_watch.cc

@@ -23,8 +23,11 @@ EpisodeOutcome RunEpisode(Environment* env, bool test, bool float32_wire,
   first.observation = &obs;
   if (!driver->OnStep(first, &action)) return outcome;
   while (true) {
-    const Eigen::VectorXd applied = Wire(action, float32_wire);
+    Eigen::VectorXd applied = Wire(action, float32_wire);
     const StepResult result = env->Step(applied);
+    if (result.applied_action.size() == applied.size()) {
+      applied = Wire(result.applied_action, float32_wire);
+    }
     outcome.steps++;
     outcome.episode_return += result.reward;
     const bool end = result.absorbing || result.timeout;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 
 #include "common/channels.h"
@@ -62,12 +63,22 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
 
 }  // namespace
 
+const std::vector<std::string>& RunEnvironmentNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all = EnvironmentNames();
+    all.push_back(kExternalEnv);
+    return all;
+  }();
+  return names;
+}
+
 std::vector<ConfigKey> RunConfigKeys() {
   const int64_t k2To40 = int64_t{1} << 40;
   std::vector<ConfigKey> keys = {
-      ChoiceKey("run.env", "pendulum", EnvironmentNames(),
+      ChoiceKey("run.env", "pendulum", RunEnvironmentNames(),
                 "environment: pendulum, cart_pole, cart_double_pole, "
-                "half_cheetah"),
+                "half_cheetah, or external (a plant process, "
+                "docs/plants.md)"),
       IntKey("run.steps", "10000", 1, k2To40, "learning steps of the run"),
       IntKey("run.test_interval", "10", 0, 100000,
              "learning episodes between test episodes"),
@@ -117,6 +128,12 @@ std::vector<ConfigKey> RunConfigKeys() {
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),
+      StringKey("plant.name", "",
+                "run.env = external: the plant to join (plant_spec_t.name; "
+                "empty = the first that announces itself)"),
+      DoubleKey("plant.timeout_s", "3", DoubleRange::Closed(0.1, 3600),
+                "run.env = external: the plant is lost when nothing is heard "
+                "from it, or no usable answer comes, for this long"),
       StringKey("lcm.url", kDefaultLcmUrl, "LCM URL (each run its own port)"),
       StringKey("lcm.key_file", "",
                 "run key file (hbf-keygen FILE): authenticates every "
@@ -218,6 +235,16 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.progress = s.GetBool("run.progress");
   c.record_actions = s.GetBool("run.record_actions");
   ResolveRealtimeKeys(&s, &c);
+  c.plant_name = s.GetString("plant.name");
+  for (char ch : c.plant_name) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' &&
+        ch != '-' && ch != '.') {
+      throw ConfigError("plant.name = '" + c.plant_name +
+                        "': a plant name holds only letters, digits, '_', "
+                        "'-' and '.'");
+    }
+  }
+  c.plant_timeout_s = s.GetDouble("plant.timeout_s");
 
   c.lcm_url = s.GetString("lcm.url");
   try {

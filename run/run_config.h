@@ -11,6 +11,12 @@
 
 namespace hbf {
 
+/// run.env of a run whose environment is a plant process (docs/plants.md).
+inline constexpr const char* kExternalEnv = "external";
+
+/// The values run.env accepts: the built-in environments and external.
+const std::vector<std::string>& RunEnvironmentNames();
+
 /// One ensemble member: its DDPG hyperparameters and how it starts.
 struct MemberConfig {
   DdpgConfig ddpg;
@@ -45,6 +51,9 @@ struct RunConfig {
   double time_scale = 1;          // wall period = period / time_scale
   double action_deadline_ms = 0;  // plant time after the tick
   bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
+  // [plant] (run.env = external)
+  std::string plant_name;      // "" = the first plant that joins
+  double plant_timeout_s = 3;  // silence or no answer: the plant is lost
   // [lcm]
   std::string lcm_url;
   std::string key_file;   // lcm.key_file: the run key ("" = none)
@@ -66,6 +75,7 @@ struct RunConfig {
   std::vector<MemberConfig> members;
 
   int num_members() const { return static_cast<int>(members.size()); }
+  bool external_plant() const { return env == kExternalEnv; }
 };
 
 /// The declaration of every configuration key (name, type, default, range,

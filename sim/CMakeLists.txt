@@ -30,6 +30,6 @@ target_link_libraries(hbf-openloop PRIVATE hbf_openloop)
 # The hbf-sim process: the experiment loop over LCM (library + thin main).
 add_library(hbf_sim_process STATIC sim_process.cc)
 target_link_libraries(hbf_sim_process PUBLIC hbf_run hbf_experiment hbf_envs
-                      hbf_lcmtypes)
+                      hbf_external_plant hbf_lcmtypes)
 add_executable(hbf-sim sim_main.cc)
 target_link_libraries(hbf-sim PRIVATE hbf_sim_process)

@@ -28,6 +28,10 @@ struct StepResult {
   double reward = 0;       // unscaled reward of the transition
   bool absorbing = false;  // failure: terminal and absorbing (no bootstrap)
   bool timeout = false;    // time limit reached: terminal, not absorbing
+  // The action the plant executed, where it reports one that may differ
+  // from the one given (a real-time plant that held its previous action);
+  // empty = the one given.
+  Eigen::VectorXd applied_action;
 };
 
 /// One environment: the dynamics, the task (reward, termination, start

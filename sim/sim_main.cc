@@ -58,21 +58,25 @@ int main(int argc, char** argv) {
       throw hbf::ConfigError(std::string("lcm.key_file: ") + e.what());
     }
     // The environment must build too (e.g. the half-cheetah model loads),
-    // and every member must fit in memory.
-    const hbf::EnvSpec spec =
-        hbf::MakeEnvironment(config.env, config.env_options)->Spec();
-    if (config.realtime && config.control_period_ms <= 0) {
-      // The environment's control step; announced, so every process reads
-      // the same period and deadline.
-      settings.Set("run.control_period_ms",
-                   hbf::FormatExact(spec.control_step_s * 1000));
-      config = hbf::ResolveRunConfig(&settings);
+    // and every member must fit in memory. A plant process (run.env =
+    // external) is known only once it has joined: hbf-sim checks it then.
+    if (!config.external_plant()) {
+      const hbf::EnvSpec spec =
+          hbf::MakeEnvironment(config.env, config.env_options)->Spec();
+      if (config.realtime && config.control_period_ms <= 0) {
+        // The environment's control step; announced, so every process
+        // reads the same period and deadline.
+        settings.Set("run.control_period_ms",
+                     hbf::FormatExact(spec.control_step_s * 1000));
+        config = hbf::ResolveRunConfig(&settings);
+      }
+      const std::string warning =
+          hbf::CheckMemberMemory(config, spec.encoded_dim, spec.action_dim,
+                                 hbf::PhysicalMemoryBytes());
+      if (!warning.empty())
+        std::fprintf(stderr, "hbf-sim: warning: %s\n", warning.c_str());
     }
     const std::string effective = settings.ToIni();
-    const std::string warning = hbf::CheckMemberMemory(
-        config, spec.encoded_dim, spec.action_dim, hbf::PhysicalMemoryBytes());
-    if (!warning.empty())
-      std::fprintf(stderr, "hbf-sim: warning: %s\n", warning.c_str());
     if (check_only) {
       std::fputs(effective.c_str(), stdout);
       return hbf::kExitOk;
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "[sim] effective configuration:\n%s",
                  effective.c_str());
     hbf::InstallStopHandlers();
-    hbf::SimProcess sim(config, effective);
+    hbf::SimProcess sim(config, settings);
     return sim.Run();
   });
 }

@@ -26,8 +26,10 @@
 #include "hbf/run_announce_t.hpp"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
+#include "plant/external_plant.h"
 #include "run/episode_loop.h"
 #include "run/member_absence.h"
+#include "run/member_resources.h"
 #include "run/member_watch.h"
 #include "run/outcome.h"
 #include "run/publish_watch.h"
@@ -57,13 +59,22 @@ constexpr int kEndRepeats = 3;
 
 class SimProcess::Impl : public EpisodeDriver {
  public:
-  Impl(RunConfig config, std::string effective_ini)
-      : config_(std::move(config)), effective_ini_(std::move(effective_ini)) {}
+  Impl(RunConfig config, Settings settings)
+      : config_(std::move(config)),
+        settings_(std::move(settings)),
+        effective_ini_(settings_.ToIni()) {}
 
   int Run();
 
  private:
   // Set-up.
+  // run.env = external: waits for the plant and completes the config with
+  // what it declared. False (the run folder written as failed) when none
+  // joined.
+  bool JoinPlant();
+  // Serves the bus while the plant is awaited; false on a stop.
+  bool ServePlantWait(int64_t timeout_us);
+  void FailBeforeStart(const std::string& reason);
   void PrepareRunFolder();
   void Subscribe();
   void WaitForPeers();
@@ -83,6 +94,9 @@ class SimProcess::Impl : public EpisodeDriver {
   // deadline or the held one.
   void StartRealtime();
   bool OnRealtimeStep(const EpisodeStep& step, Eigen::VectorXd* action);
+  // Ticks the plant skipped (its own clock or, for a plant process, the
+  // states its sequence skipped).
+  int64_t SkippedTicks() const;
   // Serves the bus until `until_us` (monotonic), or until the awaited
   // action arrived when `until_action`; false on a stop or a lost peer.
   bool ServeUntil(int64_t until_us, bool until_action);
@@ -104,8 +118,10 @@ class SimProcess::Impl : public EpisodeDriver {
   std::string PrintSummary() const;
 
   RunConfig config_;
+  Settings settings_;
   std::string effective_ini_;
   std::unique_ptr<Environment> env_;
+  ExternalPlant* external_ = nullptr;  // env_, when it is a plant process
   std::unique_ptr<LcmBus> bus_;
   std::unique_ptr<StartGate> start_gate_;
   std::unique_ptr<StepExchange> exchange_;
@@ -138,7 +154,9 @@ class SimProcess::Impl : public EpisodeDriver {
   std::unique_ptr<CsvWriter> actions_csv_;
 
   // Real time.
+  std::string priority_;  // what the scheduler granted (real time)
   std::unique_ptr<TickSchedule> ticks_;
+  int64_t deadline_us_ = 0;  // the awaited final action's (monotonic)
   std::unique_ptr<RealtimeReport> realtime_;
   Eigen::VectorXd held_action_;          // the action executed at the last step
   int64_t action_arrived_us_ = 0;        // when the awaited action came
@@ -148,13 +166,102 @@ class SimProcess::Impl : public EpisodeDriver {
   std::vector<int64_t> member_owed_;     // updates the ratio asks for
 };
 
-SimProcess::SimProcess(RunConfig config, std::string effective_ini)
-    : impl_(std::make_unique<Impl>(std::move(config),
-                                   std::move(effective_ini))) {}
+SimProcess::SimProcess(RunConfig config, Settings settings)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(settings))) {}
 
 SimProcess::~SimProcess() = default;
 
 int SimProcess::Run() { return impl_->Run(); }
+
+bool SimProcess::Impl::ServePlantWait(int64_t timeout_us) {
+  CheckStall();
+  MaybeAnnounce();
+  bus_->HandleTimeoutUs(timeout_us);
+  CheckStall();
+  return !StopRequested();
+}
+
+bool SimProcess::Impl::JoinPlant() {
+  PlantSession::Options options;
+  options.run_id = config_.run_id;
+  options.plant_name = config_.plant_name;
+  options.realtime = config_.realtime;
+  options.resend_us = static_cast<int64_t>(config_.resend_ms * 1000);
+  options.timeout_us = static_cast<int64_t>(config_.plant_timeout_s * 1e6);
+  auto plant = std::make_unique<ExternalPlant>(
+      bus_.get(), options,
+      [this](int64_t timeout_us) { return ServePlantWait(timeout_us); },
+      "[sim]");
+  external_ = plant.get();
+  env_ = std::move(plant);
+  std::fprintf(stderr, "[sim] run %lld: waiting for %s on %s\n",
+               static_cast<long long>(config_.run_id),
+               config_.plant_name.empty()
+                   ? "a plant (any name)"
+                   : ("plant " + config_.plant_name).c_str(),
+               bus_->url().c_str());
+  try {
+    external_->Join(MonotonicMicros() +
+                    static_cast<int64_t>(config_.start_timeout_s * 1e6));
+    const EnvSpec& spec = env_->Spec();
+    if (config_.realtime && config_.control_period_ms <= 0) {
+      // The plant's control step, announced like an environment's.
+      settings_.Set("run.control_period_ms",
+                    FormatExact(spec.control_step_s * 1000));
+      config_ = ResolveRunConfig(&settings_);
+      effective_ini_ = settings_.ToIni();
+    }
+  } catch (const std::exception& e) {
+    // No plant, a stop, or a plant whose period the real-time keys cannot
+    // take (a ConfigError): the run fails before it started.
+    FailBeforeStart(StopRequested() ? "stopped while waiting for the plant"
+                                    : e.what());
+    return false;
+  }
+  const EnvSpec& spec = env_->Spec();
+  const plant_spec_t& declared = external_->session().spec();
+  std::fprintf(
+      stderr,
+      "[sim] plant %s joined: action %d, state %d, observation %d "
+      "(%s, %d network inputs), control step %s ms, time limit %d "
+      "steps\n",
+      spec.name.c_str(), spec.action_dim, spec.state_dim, spec.observation_dim,
+      declared.encoding == plant_spec_t::ENCODE_RAW ? "encoded by hbf-sim"
+                                                    : "already encoded",
+      spec.encoded_dim, FormatShort(spec.control_step_s * 1000).c_str(),
+      spec.max_episode_steps);
+  if (config_.realtime) {
+    external_->SetTickPeriodUs(WallPeriodUs(config_));
+  }
+  const std::string warning = CheckMemberMemory(
+      config_, spec.encoded_dim, spec.action_dim, PhysicalMemoryBytes());
+  if (!warning.empty()) {
+    std::fprintf(stderr, "[sim] warning: %s\n", warning.c_str());
+  }
+  return true;
+}
+
+void SimProcess::Impl::FailBeforeStart(const std::string& reason) {
+  const Outcome failed = Outcome::Failed(reason);
+  std::fprintf(stderr, "[sim] %s\n", reason.c_str());
+  folder_ = std::make_unique<RunFolder>(config_.out);
+  folder_->WriteConfig(effective_ini_);
+  folder_->WriteVersions(config_.env, config_.env_options);
+  WriteStatus(failed.status_line());
+  WriteFileAtomically(config_.out + "/summary.txt",
+                      "[sim] run " + std::to_string(config_.run_id) +
+                          " failed before it started: " + reason +
+                          "\n[sim] files: " + config_.out + "\n");
+  // Whoever joined already hears that the run is over.
+  run_end_t msg{};
+  msg.run_id = config_.run_id;
+  msg.status = failed.run_end_status();
+  msg.reason = reason;
+  for (int i = 0; i < 3; ++i) {
+    msg.utime = WallMicros();
+    bus_->Publish(kRunEndChannel, msg);
+  }
+}
 
 void SimProcess::Impl::PrepareRunFolder() {
   folder_ = std::make_unique<RunFolder>(config_.out);
@@ -199,7 +306,7 @@ void SimProcess::Impl::Subscribe() {
   bus_->Subscribe<final_action_t>(
       kActionChannel, [this](const final_action_t& msg, const std::string&) {
         const int64_t now = MonotonicMicros();
-        if (ticks_ && exchange_->awaiting() && now > ticks_->deadline_us()) {
+        if (config_.realtime && exchange_->awaiting() && now > deadline_us_) {
           // Real time: it came after the deadline (the wait noticed it only
           // now): late, never applied.
           exchange_->Expire();
@@ -226,8 +333,9 @@ void SimProcess::Impl::CheckStall() {
   if (const int64_t gap = stall_.Tick(MonotonicMicros())) {
     // hbf-sim was stopped or starved: the arbiter's silence meanwhile is
     // not the arbiter's.
-    exchange_->Paused(gap);
+    if (exchange_) exchange_->Paused(gap);
     members_.Paused(gap);
+    if (external_) external_->Paused(gap);
   }
 }
 
@@ -258,6 +366,8 @@ void SimProcess::Impl::Poll(int timeout_ms) {
 }
 
 void SimProcess::Impl::MaybeAnnounce(bool force) {
+  // A plant process is described only once it has joined.
+  if (!env_ || (external_ && !external_->session().joined())) return;
   if (!announce_timer_.Due(MonotonicMicros(), force)) return;
   const EnvSpec& spec = env_->Spec();
   run_announce_t msg{};
@@ -427,12 +537,6 @@ bool SimProcess::Impl::OnStep(const EpisodeStep& step,
 }
 
 void SimProcess::Impl::StartRealtime() {
-  // Before the bus starts its receive thread, so that it inherits the
-  // priority.
-  const std::string priority =
-      config_.realtime_priority
-          ? MakeProcessRealtime(kSimFifoPriority).what
-          : std::string("normal priority (run.realtime_priority = false)");
   const int64_t period = WallPeriodUs(config_);
   const int64_t deadline = WallActionDeadlineUs(config_);
   std::fprintf(stderr,
@@ -442,7 +546,7 @@ void SimProcess::Impl::StartRealtime() {
                FormatShort(period * 1e-3).c_str(),
                FormatShort(config_.control_period_ms).c_str(),
                FormatShort(config_.time_scale).c_str(),
-               FormatShort(deadline * 1e-3).c_str(), priority.c_str());
+               FormatShort(deadline * 1e-3).c_str(), priority_.c_str());
   ticks_ = std::make_unique<TickSchedule>(period, deadline);
   const EnvSpec& spec = env_->Spec();
   safe_action_ = Eigen::VectorXd::Zero(spec.action_dim)
@@ -495,22 +599,36 @@ bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
   return false;
 }
 
+int64_t SimProcess::Impl::SkippedTicks() const {
+  return external_ ? external_->session().counters().lost : ticks_->skipped();
+}
+
 bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
                                       Eigen::VectorXd* action) {
   // The plant's clock: the step goes out at its tick, not when the last
-  // one was decided.
-  if (!ServeUntil(ticks_->NextDue(MonotonicMicros()), false)) return false;
+  // one was decided. A plant process keeps its own: its state has just
+  // come, at its tick.
+  if (!external_ && !ServeUntil(ticks_->NextDue(MonotonicMicros()), false)) {
+    return false;
+  }
   if (!step.needs_action) {
     // An episode end executes nothing: it goes out at once.
     PublishStep(MakeStep(step));
     return true;
   }
-  const int64_t lateness = ticks_->Fire(MonotonicMicros());
+  int64_t lateness = 0;
+  if (external_) {
+    lateness = external_->tick_late_us();
+    deadline_us_ = external_->state_heard_us() + WallActionDeadlineUs(config_);
+  } else {
+    lateness = ticks_->Fire(MonotonicMicros());
+    deadline_us_ = ticks_->deadline_us();
+  }
   step_t msg = MakeStep(step);
   const bool test = msg.test;
   PublishStep(msg);
   const int64_t published_us = MonotonicMicros();
-  if (!ServeUntil(ticks_->deadline_us(), true)) return false;
+  if (!ServeUntil(deadline_us_, true)) return false;
   ActionSource source;
   int64_t latency_us = -1;
   bool safe = false;
@@ -533,6 +651,9 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
     safe = first;
   }
   held_action_ = *action;
+  // A plant process gets the action only when it was decided in time;
+  // otherwise it holds its previous one by itself.
+  if (external_) external_->SetNextActionFresh(source != ActionSource::kHeld);
   realtime_->OnTick(msg.step, episode_, test, lateness, latency_us, source);
   RecordAction(*action, msg.step, test, safe, ActionSourceName(source));
   if (step.has_transition) MaybeProgress(false);
@@ -549,7 +670,7 @@ bool SimProcess::Impl::RunOneEpisode(int64_t episode, bool test) {
   results_->Write(episode, test, outcome, tally_, wall_s);
   if (realtime_) {
     realtime_->OnLateActions(exchange_->late_actions());
-    realtime_->EndEpisode(episode, test, MemberTimings(), ticks_->skipped());
+    realtime_->EndEpisode(episode, test, MemberTimings(), SkippedTicks());
   }
   episode_result_t result{};
   result.utime = WallMicros();
@@ -606,6 +727,7 @@ void SimProcess::Impl::EndRun(const Outcome& outcome) {
     MaybeAnnounce(true);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  if (external_) external_->Stop();
 }
 
 std::string SimProcess::Impl::PrintSummary() const {
@@ -659,9 +781,10 @@ std::string SimProcess::Impl::PrintSummary() const {
                 static_cast<long long>(bus_->counters().publish_errors.load()));
   summary += text;
   if (realtime_) {
-    summary += realtime_->Summary(MemberTimings(), ticks_->skipped(),
+    summary += realtime_->Summary(MemberTimings(), SkippedTicks(),
                                   exchange_->late_actions());
   }
+  if (external_) summary += "[sim] " + external_->Describe() + "\n";
   if (absence_->any()) {
     // Wherever they ran: members of other hosts too, which the launch
     // script on this host cannot watch.
@@ -679,7 +802,22 @@ std::string SimProcess::Impl::PrintSummary() const {
 }
 
 int SimProcess::Impl::Run() {
-  env_ = MakeEnvironment(config_.env, config_.env_options);
+  if (config_.realtime) {
+    // Before the bus starts its receive thread, so that it inherits the
+    // priority.
+    priority_ =
+        config_.realtime_priority
+            ? MakeProcessRealtime(kSimFifoPriority).what
+            : std::string("normal priority (run.realtime_priority = false)");
+  }
+  bus_ = std::make_unique<LcmBus>(config_.lcm_url, config_.recv_buf_size);
+  ConfigureRunKey(bus_.get(), config_.key_file, config_.insecure, "[sim]");
+  bus_->SetRunFilter(config_.run_id);
+  if (config_.external_plant()) {
+    if (!JoinPlant()) return kExitFailure;
+  } else {
+    env_ = MakeEnvironment(config_.env, config_.env_options);
+  }
   env_->Seed(config_.seed);
   const EnvSpec& spec = env_->Spec();
   if (spec.encoded_dim > kMaxObservationDim ||
@@ -713,9 +851,6 @@ int SimProcess::Impl::Run() {
       MonotonicMicros() + static_cast<int64_t>(config_.start_timeout_s * 1e6));
 
   if (config_.realtime) StartRealtime();
-  bus_ = std::make_unique<LcmBus>(config_.lcm_url, config_.recv_buf_size);
-  ConfigureRunKey(bus_.get(), config_.key_file, config_.insecure, "[sim]");
-  bus_->SetRunFilter(config_.run_id);
   PrepareRunFolder();
   if (config_.realtime) {
     realtime_ =
@@ -748,9 +883,10 @@ int SimProcess::Impl::Run() {
       }
     }
   } catch (const std::runtime_error& e) {
-    // A file that cannot be written (e.g. a full disk) or the bus: the run
-    // fails, ends for the others, and says why.
-    failure_ = e.what();
+    // A file that cannot be written (e.g. a full disk), the bus, or a lost
+    // plant: the run fails, ends for the others, and says why (a stop
+    // interrupting the wait for a plant is a stop).
+    if (!StopRequested()) failure_ = e.what();
     completed = false;
   }
   if (config_.progress && ::isatty(STDERR_FILENO)) std::fputs("\n", stderr);

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "common/settings.h"
 #include "run/run_config.h"
 
 namespace hbf {
@@ -15,8 +16,11 @@ namespace hbf {
 /// It writes the run folder as it goes (docs/running.md).
 class SimProcess {
  public:
-  /// `effective_ini` is the configuration text announced to the others.
-  SimProcess(RunConfig config, std::string effective_ini);
+  /// `settings` resolved to `config`; its INI text is the effective
+  /// configuration announced to the others. With run.env = external the
+  /// plant's control step fills in an empty run.control_period_ms once it
+  /// has joined.
+  SimProcess(RunConfig config, Settings settings);
   ~SimProcess();
 
   /// Runs the whole experiment. Returns the process exit code (ExitCode).

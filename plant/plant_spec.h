@@ -1,0 +1,26 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "hbf/plant_spec_t.hpp"
+#include "plant/plant.h"
+#include "sim/environment.h"
+#include "sim/observation_encoding.h"
+
+namespace hbf {
+
+/// The spec message of a plant's description (sizes the arrays; checks
+/// nothing: CheckPlantSpec() does).
+plant_spec_t ToPlantSpec(const PlantDescription& plant);
+
+/// The environment spec hbf-sim runs with for a joined plant (a spec that
+/// passed CheckPlantSpec): encoded_dim is what the networks see.
+EnvSpec PlantEnvSpec(const plant_spec_t& spec);
+
+/// The encoding hbf-sim applies to the plant's raw observations; nullopt
+/// for a plant whose observations are already encoded.
+std::optional<ObservationEncoding> PlantObservationEncoding(
+    const plant_spec_t& spec);
+
+}  // namespace hbf
