@@ -17,6 +17,9 @@
 #   --plant ENV      the environment as a plant process of its own:
 #                    starts hbf-plant --env ENV and runs with run.env =
 #                    external (docs/plants.md)
+#   --plant-cmd CMD  a plant of your own: runs the shell command CMD with
+#                    the run's URL in LCM_DEFAULT_URL (which LCM in every
+#                    language reads), run.env = external
 #   --members A-B    start only these members here (others may join from
 #                    another machine with run_members.sh)
 #   --strict         a failing learner or logger stops the whole run
@@ -44,6 +47,7 @@ ttl=0
 members=""
 strict=0
 plant=""
+plant_cmd=""
 sim_args=()
 
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
@@ -58,6 +62,7 @@ while [ $# -gt 0 ]; do
     --insecure) sim_args+=(--lcm.insecure true) ;;
     --members) [ $# -ge 2 ] || die "--members needs a value"; members=$2; shift ;;
     --plant) [ $# -ge 2 ] || die "--plant needs a value"; plant=$2; shift ;;
+    --plant-cmd) [ $# -ge 2 ] || die "--plant-cmd needs a value"; plant_cmd=$2; shift ;;
     --strict) strict=1 ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -74,6 +79,8 @@ for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner common/hbf-logger; 
   [ -x "$build_dir/$b" ] || { echo "run_local.sh: $build_dir/$b is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
 done
 sim_bin="$build_dir/sim/hbf-sim"
+[ -n "$plant" ] && [ -n "$plant_cmd" ] && die "--plant and --plant-cmd exclude each other"
+[ -n "$plant_cmd" ] && sim_args+=(--run.env external)
 if [ -n "$plant" ]; then
   [ -x "$build_dir/plant/hbf-plant" ] || { echo "run_local.sh: $build_dir/plant/hbf-plant is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
   case " pendulum cart_pole cart_double_pole half_cheetah " in
@@ -221,6 +228,8 @@ if [ -n "$plant" ]; then
   [ -n "$model" ] && plant_args+=(--model "$model")
   [ "$(value run realtime_priority)" = false ] && plant_args+=(--no-realtime-priority)
   start plant "$out/logs/plant.log" "$build_dir/plant/hbf-plant" "${plant_args[@]}"
+elif [ -n "$plant_cmd" ]; then
+  start plant "$out/logs/plant.log" env LCM_DEFAULT_URL="$url" bash -c "$plant_cmd"
 fi
 start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out"
 # --rejoin-timeout 0: these members share the host with hbf-sim, and this
