@@ -249,6 +249,16 @@ arbiter_stopped=0
 logger_lost=""
 failed_members=()
 stopped_members=()
+# Stops the sim after SECONDS unless it ended by then (kill "$timer_pid").
+# The timer holds none of this script's output open: whoever reads it sees
+# its end when the script ends, not when the timer would have.
+stop_sim_after() {
+  [ -n "$timer_pid" ] && return
+  ( trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
+    sleep "$1" & sleeper=$!
+    wait "$sleeper" && kill -TERM "$sim_pid" 2>/dev/null ) >/dev/null 2>&1 </dev/null &
+  timer_pid=$!
+}
 role_of() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { echo "${names[$i]}"; return; }; done; }
 forget() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { unset 'pids[i]' 'names[i]'; pids=("${pids[@]}"); names=("${names[@]}"); return; }; done; }
 while [ -z "$sim_code" ]; do
@@ -286,15 +296,13 @@ while [ -z "$sim_code" ]; do
         # stopped is then the sim's word (a Ctrl-C reaches the arbiter
         # first as often as not).
         if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
-        ( sleep "$(awk -v t="$peer_timeout" 'BEGIN { print int(t) + 10 }')"; kill -TERM "$sim_pid" 2>/dev/null ) &
-        timer_pid=$! ;;
+        stop_sim_after "$(awk -v t="$peer_timeout" 'BEGIN { print int(t) + 10 }')" ;;
       plant)
         # As the arbiter: hbf-sim notices a lost plant within
         # plant.timeout_s and records why; stop it if it does not.
         echo "run_local.sh: plant exited with code $code; hbf-sim ends the run within plant.timeout_s" >&2
         if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
-        ( sleep "$(awk -v t="$(value plant timeout_s)" 'BEGIN { print int(t) + 10 }')"; kill -TERM "$sim_pid" 2>/dev/null ) &
-        timer_pid=$! ;;
+        stop_sim_after "$(awk -v t="$(value plant timeout_s)" 'BEGIN { print int(t) + 10 }')" ;;
       logger)
         # The run itself is not harmed: it goes on without a log (unless
         # --strict), and the end says the log is incomplete.
@@ -333,10 +341,16 @@ esac
 # then stop the logger (which never ends by itself).
 others_code=0
 late_failures=()
-for _ in $(seq 1 300); do
+plant_stopped=0
+for tick in $(seq 1 300); do
   alive=0
   for i in "${!pids[@]}"; do
     [ "${names[$i]}" = logger ] && continue
+    if [ "${names[$i]}" = plant ] && [ "$tick" -eq 20 ] && kill -0 "${pids[$i]}" 2>/dev/null; then
+      # A plant ends on the sim's stop command; one that never joined, or
+      # serves runs on, gets no stop: two seconds after the sim, this is.
+      kill -TERM "${pids[$i]}" 2>/dev/null; plant_stopped=1
+    fi
     kill -0 "${pids[$i]}" 2>/dev/null && alive=1
   done
   [ "$alive" -eq 0 ] && break
@@ -345,6 +359,8 @@ done
 stop_all
 for i in "${!pids[@]}"; do
   wait "${pids[$i]}"; c=$?
+  # A plant stopped here ends with a signal's code: that is no failure.
+  [ "${names[$i]}" = plant ] && [ "$plant_stopped" -eq 1 ] && { [ "$c" -eq 3 ] || [ "$c" -eq 143 ]; } && continue
   # After a stop, exit code 3 (stopped by a signal) is the expected one.
   if [ "$c" -ne 0 ] && ! { [ "$c" -eq 3 ] && [ "$sim_code" -eq 3 ]; }; then
     echo "run_local.sh: ${names[$i]} exited with code $c after the run: $(why "${names[$i]}" "$c")" >&2

@@ -9,6 +9,7 @@
 #include "common/clock.h"
 #include "common/files.h"
 #include "common/signals.h"
+#include "hbf/run_end_t.hpp"
 
 namespace hbf {
 
@@ -23,6 +24,17 @@ RunWatcher::RunWatcher(LcmBus* bus, int64_t run_id)
         Heard();
       },
       /*filter_run=*/false);
+  if (wanted_run_id_ == 0) return;
+  // The run may end before it was ever announced (a plant that never
+  // joined): then there is nothing to wait for.
+  bus_->Subscribe<run_end_t>(
+      kRunEndChannel,
+      [this](const run_end_t& msg, const std::string&) {
+        if (msg.run_id == wanted_run_id_ && !announce_) {
+          ended_before_start_ = msg.reason.empty() ? "no reason" : msg.reason;
+        }
+      },
+      /*filter_run=*/false);
 }
 
 void RunWatcher::Heard() { last_heard_us_ = MonotonicMicros(); }
@@ -35,6 +47,11 @@ bool RunWatcher::WaitForRun(double timeout_s, const std::string& who) {
                     : INT64_MAX;
   while (!announce_ && !StopRequested()) {
     bus_->HandleTimeout(100);
+    if (!ended_before_start_.empty()) {
+      throw std::runtime_error(
+          "run " + std::to_string(wanted_run_id_) +
+          " ended before it started: " + ended_before_start_);
+    }
     if (MonotonicMicros() > deadline) {
       throw std::runtime_error("no run announced within " +
                                FormatShort(timeout_s) + " s");

@@ -20,7 +20,9 @@ class RunWatcher {
 
   /// Waits for the run's announcement, at most `timeout_s` (0 = forever)
   /// or until a stop signal. Returns false on a stop signal; throws
-  /// std::runtime_error on timeout. `who` prefixes the message printed.
+  /// std::runtime_error on timeout, and when the run given by id ended
+  /// before it was announced (its sim failed before it started). `who` prefixes
+  /// the message printed.
   bool WaitForRun(double timeout_s, const std::string& who);
 
   /// The first announcement of the joined run (call after WaitForRun).
@@ -38,6 +40,7 @@ class RunWatcher {
   LcmBus* bus_;
   int64_t wanted_run_id_;
   std::optional<run_announce_t> announce_;
+  std::string ended_before_start_;  // the run's end reason, if so
   int64_t last_heard_us_ = 0;
 };
 

@@ -115,7 +115,7 @@ class SimProcess::Impl : public EpisodeDriver {
   void WriteStatus(const std::string& status);
   // Prints the summary and writes summary.txt; returns the write error, or
   // "" when it was written.
-  std::string PrintSummary() const;
+  std::string PrintSummary(const Outcome& outcome) const;
 
   RunConfig config_;
   Settings settings_;
@@ -730,7 +730,7 @@ void SimProcess::Impl::EndRun(const Outcome& outcome) {
   if (external_) external_->Stop();
 }
 
-std::string SimProcess::Impl::PrintSummary() const {
+std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
   const double elapsed = (MonotonicMicros() - start_us_) * 1e-6;
   std::string summary;
   const size_t n = tally_.test_returns.size();
@@ -756,6 +756,7 @@ std::string SimProcess::Impl::PrintSummary() const {
       elapsed > 0 ? tally_.learning_steps / elapsed : 0.0, window,
       window > 0 ? FormatShort(end_performance, 6).c_str() : "-");
   summary += text;
+  if (!outcome.completed()) summary += "[sim] " + outcome.status_line() + "\n";
   if (best >= 0 && decided_learning_steps_ > 0) {
     std::snprintf(text, sizeof(text),
                   "[sim] most often in the active set: member %d, %.1f%% of "
@@ -912,12 +913,12 @@ int SimProcess::Impl::Run() {
   };
   if (outcome.completed()) {
     // A summary that cannot be written fails the run: the status says so.
-    const std::string error = PrintSummary();
+    const std::string error = PrintSummary(outcome);
     if (!error.empty()) final_outcome = Outcome::Failed(error);
     write_final_status();
   } else {
     write_final_status();
-    PrintSummary();
+    PrintSummary(outcome);
   }
   // A status that still says "running" must not end as a success.
   return status_written ? final_outcome.exit_code() : kExitFailure;
