@@ -89,12 +89,17 @@ int64_t CheckExecutedActions(const std::string& run) {
   return not_final;
 }
 
-TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
-  const std::string dir = FreshDir("realtime_consistent");
+// A real-time run's files agree with each other and with its clock; the
+// run is made with `options` (e.g. a plant process); `*summary` is its
+// summary.
+void CheckConsistentRun(const std::string& name, int port,
+                        const std::string& options, std::string* summary_out) {
+  const std::string dir = FreshDir(name);
   const std::string run = dir + "/run";
   // Member 1 is wide (256-256, 4 updates per step): its training takes a
   // good part of each period, which its proposals must not wait for.
-  Background script(LaunchLocal() + SmallRun(4, 2000, 7901, 7901) + Realtime() +
+  Background script(LaunchLocal() + SmallRun(4, 2000, port, port) + Realtime() +
+                        options +
                         " --member.1.layer1 256 --member.1.layer2 256"
                         " --run.out " +
                         run,
@@ -115,6 +120,7 @@ TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
   EXPECT_EQ(missed, not_final);
   EXPECT_EQ(ticks, ReadCsv(run + "/ticks.csv").size() - 1);
   const std::string summary = ReadText(run + "/summary.txt");
+  *summary_out = summary;
   EXPECT_TRUE(Contains(
       summary, "real time: " + std::to_string(static_cast<int>(ticks)) +
                    " ticks, " + std::to_string(static_cast<int>(missed)) +
@@ -155,6 +161,19 @@ TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
   EXPECT_LT(Median(propose), 1000.0) << ReadText(run + "/learner_01.csv");
   EXPECT_LT(Median(propose), Median(training))
       << ReadText(run + "/learner_01.csv");
+}
+
+TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {
+  std::string summary;
+  CheckConsistentRun("realtime_consistent", 7901, "", &summary);
+}
+
+// The same with the pendulum as a plant process (docs/plants.md): it keeps
+// the clock, hbf-sim turns each of its ticks into a step.
+TEST(RealtimeRunTest, APlantProcessKeepsTheClockAndTheSameHolds) {
+  std::string summary;
+  CheckConsistentRun("realtime_plant", 7905, " --plant pendulum", &summary);
+  EXPECT_TRUE(Contains(summary, "states accepted, 0 refused")) << summary;
 }
 
 TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {

@@ -26,6 +26,7 @@ PATTERNS = [
     re.compile(r"make_run\([^,]+, (\d{4,5})\b"),
     re.compile(r"StopWithFirst\(\"[^\"]*\", (\d{4,5}),"),
     re.compile(r"KillDuringRun\(dir, (\d{4,5}),"),
+    re.compile(r"CheckConsistentRun\(\"[^\"]*\", (\d{4,5}),"),
 ]
 
 

@@ -6,7 +6,9 @@
 #   2. the half-cheetah good group at its 50 ms control period (time scale 1);
 #   3. overload: the half-cheetah good group at time scale 3 (16.7 ms), where
 #      training cannot keep up: the control loop must still meet its targets
-#      while the achieved share of the updates falls, and the run says so.
+#      while the achieved share of the updates falls, and the run says so;
+#   4. case 1 with the pendulum as a plant process of its own (hbf-plant,
+#      run.env = external, docs/plants.md) ticking at 30 ms on its clock.
 # For each: p99 tick lateness, p99 observation-to-action latency, missed
 # deadlines, and the achieved share of the configured updates (the worst
 # member and the mean), against the targets (p99 lateness < 0.5 ms, p99
@@ -14,7 +16,7 @@
 # case the share is expected to fall).
 #
 #   tests/benchmark/whole/bench_realtime.sh [--steps N] [--build-dir DIR]
-#                                           [--only 1|2|3]
+#                                           [--only 1|2|3|4]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
 build="${HBF_BUILD_DIR:-$root/build}"
@@ -77,13 +79,14 @@ PY
 
 run_case() {
   local name=$1 config=$2 scale=$3
+  shift 3  # further run_local.sh options
   local warmup
   warmup=$("$build/sim/hbf-sim" --check --config "$config" | awk -F' = ' '$1 == "observation_steps" { print $2; exit }')
   echo "== $name (time scale $scale, $steps steps after the $warmup-step warm-up)"
   "$root/launch_scripts/run_local.sh" "$config" --run.mode realtime \
     --run.time_scale "$scale" --run.steps $((warmup + steps)) \
     --run.test_interval 0 --run.out "$out/$name" --run.progress false \
-    > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
+    "$@" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
   grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
   figures "$out/$name" "$warmup"
@@ -92,3 +95,4 @@ run_case() {
 case "$only" in ""|1) run_case pendulum_good "$root/configs/pendulum/good.ini" 1 ;; esac
 case "$only" in ""|2) run_case half_cheetah_good "$root/configs/half_cheetah/good.ini" 1 ;; esac
 case "$only" in ""|3) run_case half_cheetah_overload "$root/configs/half_cheetah/good.ini" 3 ;; esac
+case "$only" in ""|4) run_case pendulum_good_plant_process "$root/configs/pendulum/good.ini" 1 --plant pendulum ;; esac
