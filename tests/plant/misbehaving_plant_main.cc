@@ -1,5 +1,5 @@
 // A lockstep pendulum plant that misbehaves on purpose, for the tests of
-// how hbf-sim treats bad plants (tests/plant/bad_plant_test.cc):
+// how hbf-sim treats bad plants (tests/plant/plant_run_test.cc):
 //   misbehaving_plant --lcm-url URL --fault FAULT [--every N]
 // FAULT is one of
 //   none         a correct plant (the baseline)

@@ -97,6 +97,35 @@ TEST_F(PlantRunTest, BuiltInPendulumAsAPlantProcessRunsExactlyAsInside) {
       << run.summary();
 }
 
+// The other built-in environments as plant processes run exactly as inside
+// too (small members, short runs: the dynamics and episode ends matter
+// here, not the learning).
+TEST(PlantRunOtherEnvsTest, EveryBuiltInEnvironmentRunsExactlyAsInside) {
+  for (const std::string env :
+       {"cart_pole", "cart_double_pole", "half_cheetah"}) {
+    SCOPED_TRACE(env);
+    const std::string dir = FreshDir("plant_env_" + env);
+    const std::string common =
+        "launch_scripts/run_local.sh configs/" + env + "/" + env +
+        ".ini --run.members 3 --run.steps 400 --run.seed 3 "
+        "--run.record_actions true --run.progress false --ddpg.layer1 32 "
+        "--ddpg.layer2 32 --ddpg.observation_steps 100 --run.out " +
+        dir;
+    const auto inside = RunCommand(common + "/inside");
+    ASSERT_EQ(inside.exit_code, 0) << inside.output;
+    const auto outside = RunCommand(common + "/outside --plant " + env);
+    ASSERT_EQ(outside.exit_code, 0) << outside.output;
+    const std::string actions = ReadText(dir + "/inside/actions.csv");
+    EXPECT_GT(actions.size(), 1000u);
+    EXPECT_EQ(ReadText(dir + "/outside/actions.csv"), actions);
+    EXPECT_EQ(ReadCsv(dir + "/outside/episodes.csv").size(),
+              ReadCsv(dir + "/inside/episodes.csv").size());
+    EXPECT_NE(
+        ReadText(dir + "/outside/summary.txt").find("plant " + env + ": "),
+        std::string::npos);
+  }
+}
+
 TEST_F(PlantRunTest, GarbageIsCountedAndRefusedAndTheRunGoesOnUnchanged) {
   struct Case {
     const char* fault;
