@@ -80,6 +80,41 @@ TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
       0);
 }
 
+// The plant on a host of its own (docs/plants.md): the robot's computer
+// runs hbf-plant, the ensemble runs elsewhere; the run is the one made with
+// the pendulum inside hbf-sim.
+TEST(MultiHostTest, APlantOnAnotherHostRunsAsTheEnvironmentInside) {
+  const std::string dir = FreshDir("multihost_plant");
+  const std::string key = MakeKey(dir);
+  const std::string flags = " --run.seed 4 --run.start_timeout_s 120";
+  const auto single = RunCommand(LaunchLocal() + SmallRun(4, 400, 7814, 814) +
+                                 flags + " --run.out " + dir + "/single");
+  ASSERT_EQ(single.exit_code, 0) << single.output;
+
+  TestHosts hosts(2, 14);
+  ASSERT_TRUE(hosts.ok());
+  const std::string url = std::string(kGroup) + "7815?ttl=1";
+  Background plant(
+      hosts.In(2, Bin("plant/hbf-plant") + " --env pendulum --key-file " + key +
+                      " --lcm-url '" + url + "'"),
+      dir + "/plant.txt");
+  const auto multi = RunCommand(hosts.In(
+      1, LaunchLocal() + SmallRun(4, 400, 7815, 815) + flags +
+             " --run.env external --plant.name pendulum --ttl 1 --key-file " +
+             key + " --run.out " + dir + "/multi"));
+  ASSERT_EQ(multi.exit_code, 0) << multi.output;
+  EXPECT_EQ(plant.Wait(30), 0) << plant.Output();
+  EXPECT_TRUE(Contains(plant.Output(), "serving run 815")) << plant.Output();
+  EXPECT_EQ(ReadText(dir + "/multi/status"), "completed\n");
+  const std::string actions = ReadText(dir + "/single/actions.csv");
+  EXPECT_GT(actions.size(), 400u * 4);
+  EXPECT_EQ(ReadText(dir + "/multi/actions.csv"), actions);
+  EXPECT_TRUE(Contains(ReadText(dir + "/multi/summary.txt"),
+                       "states accepted, 0 refused"));
+  EXPECT_TRUE(
+      Contains(ReadText(dir + "/multi/summary.txt"), "0 unauthenticated"));
+}
+
 // Listens in hosts 1 and 2 while hbf-sim in host 1 announces a run (it
 // waits 2 s for an arbiter that never comes, then fails).
 void CountAnnouncements(const TestHosts& hosts, const std::string& url,
