@@ -152,10 +152,18 @@ void PlantServer::Impl::OnCommand(const plant_command_t& c) {
     return;
   }
   if (c.seq <= last_command_seq_) {
-    // A repeat (lockstep: the answer was lost): the same answer again,
-    // never a second step.
-    if (c.seq == last_command_seq_ && c.kind != plant_command_t::STOP &&
-        !c.realtime && have_last_state_ && answered_seq_ == c.seq) {
+    if (c.seq != last_command_seq_ || c.kind == plant_command_t::STOP) return;
+    if (c.kind == plant_command_t::RESET && c.realtime && in_episode_ &&
+        episode_step_ > 0) {
+      // Real time: the start state was lost and the plant has ticked on
+      // since; the sim still awaits a start: begin the episode again.
+      OnReset(c);
+      return;
+    }
+    // A repeat (the answer was lost): the same answer again, never a
+    // second step.
+    if (have_last_state_ && answered_seq_ == c.seq &&
+        (!c.realtime || episode_step_ == 0)) {
       last_state_.utime = WallMicros();
       bus_->Publish(kPlantStateChannel, last_state_);
     }
