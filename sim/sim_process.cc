@@ -375,7 +375,9 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   msg.run_id = config_.run_id;
   msg.seq = announce_seq_++;
   msg.phase = phase_;
-  msg.env = config_.env;
+  // A plant process is named by its own name: external:NAME.
+  msg.env = external_ ? std::string(kExternalEnv) + ":" + spec.name
+                      : config_.env;
   msg.observation_dim = spec.encoded_dim;
   msg.state_dim = spec.state_dim;
   msg.action_dim = spec.action_dim;
