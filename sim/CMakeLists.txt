@@ -21,9 +21,11 @@ target_link_libraries(hbf_envs PUBLIC hbf_base Eigen3::Eigen mujoco::mujoco)
 target_compile_definitions(hbf_envs PRIVATE
   HBF_DEFAULT_MODEL_DIR="${HBF_MODEL_DIR}")
 
-# The open-loop driver: library code (testable) and a thin main.
+# The open-loop driver: library code (testable) and a thin main. It drives
+# a built-in environment, or a plant process over the bus (--env external).
 add_library(hbf_openloop STATIC openloop.cc)
-target_link_libraries(hbf_openloop PUBLIC hbf_envs Boost::program_options)
+target_link_libraries(hbf_openloop PUBLIC hbf_envs hbf_external_plant
+                      Boost::program_options)
 add_executable(hbf-openloop openloop_main.cc)
 target_link_libraries(hbf-openloop PRIVATE hbf_openloop)
 

@@ -6,12 +6,20 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
 #include <boost/program_options.hpp>
 
+#include "common/clock.h"
+#include "common/lcm_bus.h"
 #include "common/number_parse.h"
+#include "common/process_main.h"
+#include "common/run_key_policy.h"
+#include "common/signals.h"
+#include "plant/external_plant.h"
+#include "run/plant_session.h"
 #include "sim/action_limits.h"
 
 namespace hbf {
@@ -26,7 +34,9 @@ po::options_description Options() {
   desc.add_options()                 //
       ("help,h", "print this help")  //
       ("env", po::value<std::string>(),
-       "environment: pendulum, cart_pole, cart_double_pole, half_cheetah")  //
+       "environment: pendulum, cart_pole, cart_double_pole, half_cheetah; "
+       "or external: a plant process, over the plant protocol in "
+       "lockstep")  //
       ("seed", po::value<uint64_t>(), "seed of the start-state distribution")(
           "actions", po::value<std::string>(),
           "CSV file, one row of action_dim numbers per step ('#' comments)")  //
@@ -36,9 +46,26 @@ po::options_description Options() {
       ("output", po::value<std::string>(),
        "trajectory CSV to write (default: standard output)")  //
       ("model", po::value<std::string>(),
-       "half-cheetah MJCF file (default: the installed model)");
+       "half-cheetah MJCF file (default: the installed model)")  //
+      ("plant", po::value<std::string>(),
+       "--env external: the plant's name (default: the first plant that "
+       "joins)")  //
+      ("lcm-url", po::value<std::string>(),
+       "--env external: the plant's LCM URL (default "
+       "udpm://239.255.76.67:7667?ttl=0)")  //
+      ("key-file", po::value<std::string>(),
+       "--env external: run key file (hbf-keygen), as the plant's")  //
+      ("insecure", po::bool_switch(),
+       "--env external: a ttl=1 URL without a key")  //
+      ("join-timeout-s", po::value<double>(),
+       "--env external: how long to wait for the plant's spec, s (default "
+       "10); no plant by then is an error, exit code 1");
   return desc;
 }
+
+// Options only --env external takes.
+constexpr const char* kPlantOptions[] = {"plant", "lcm-url", "key-file",
+                                         "join-timeout-s"};
 
 std::string Trim(const std::string& s) {
   const auto begin = s.find_first_not_of(" \t\r");
@@ -84,6 +111,21 @@ std::optional<OpenLoopArgs> ParseOpenLoopArgs(int argc, const char* const* argv,
   }
   OpenLoopArgs args;
   args.env = vm["env"].as<std::string>();
+  const bool external = args.env == kExternalEnv;
+  for (const char* option : kPlantOptions) {
+    if (vm.count(option) && !external) {
+      throw std::invalid_argument(std::string("--") + option +
+                                  " is for --env external only");
+    }
+  }
+  if (vm["insecure"].as<bool>() && !external) {
+    throw std::invalid_argument("--insecure is for --env external only");
+  }
+  if (external && (vm["grl-compat"].as<bool>() || vm.count("model"))) {
+    throw std::invalid_argument(
+        "--grl-compat and --model are not for --env external: the plant "
+        "process has its own options");
+  }
   args.seed = vm["seed"].as<uint64_t>();
   args.actions_path = vm["actions"].as<std::string>();
   args.test = vm["test"].as<bool>();
@@ -92,6 +134,18 @@ std::optional<OpenLoopArgs> ParseOpenLoopArgs(int argc, const char* const* argv,
   if (vm.count("model")) {
     args.env_options.half_cheetah_model = vm["model"].as<std::string>();
   }
+  if (vm.count("plant")) args.plant_name = vm["plant"].as<std::string>();
+  if (vm.count("lcm-url")) args.lcm_url = vm["lcm-url"].as<std::string>();
+  if (vm.count("key-file")) args.key_file = vm["key-file"].as<std::string>();
+  args.insecure = vm["insecure"].as<bool>();
+  if (vm.count("join-timeout-s")) {
+    args.join_timeout_s = vm["join-timeout-s"].as<double>();
+    if (!std::isfinite(args.join_timeout_s) || args.join_timeout_s <= 0) {
+      throw std::invalid_argument(
+          "--join-timeout-s must be a positive number of seconds");
+    }
+  }
+  if (external) ValidateLcmUrl(args.lcm_url);
   return args;
 }
 
@@ -159,9 +213,21 @@ std::vector<Eigen::VectorXd> ReadActionFile(const std::string& path,
   return ParseActionCsv(in, path, action_dim);
 }
 
+Eigen::VectorXd ClipToBounds(const EnvSpec& spec,
+                             const Eigen::Ref<const Eigen::VectorXd>& action) {
+  // AppliedAction checks the width and the values.
+  Eigen::VectorXd clipped = AppliedAction(spec, action);
+  // A plain loop: GCC 12 warns falsely about Eigen's vectorised min/max.
+  for (Eigen::Index i = 0; i < clipped.size(); ++i) {
+    clipped[i] =
+        std::min(std::max(action[i], spec.action_min[i]), spec.action_max[i]);
+  }
+  return clipped;
+}
+
 OpenLoopSummary RunOpenLoop(Environment& env, uint64_t seed, bool test,
                             const std::vector<Eigen::VectorXd>& actions,
-                            std::ostream& csv) {
+                            std::ostream& csv, bool clip_to_bounds) {
   const EnvSpec& spec = env.Spec();
   csv << "step";
   for (int i = 0; i < spec.state_dim; ++i) csv << ",state_" << i;
@@ -185,8 +251,12 @@ OpenLoopSummary RunOpenLoop(Environment& env, uint64_t seed, bool test,
       ++summary.unused_actions;
       continue;
     }
-    const Eigen::VectorXd applied = AppliedAction(spec, action);
-    const StepResult r = env.Step(action);
+    // The environment applies `applied` whether it is given `action` or
+    // `applied` (clipping twice is clipping once).
+    const Eigen::VectorXd applied = clip_to_bounds
+                                        ? ClipToBounds(spec, action)
+                                        : AppliedAction(spec, action);
+    const StepResult r = env.Step(applied);
     ++summary.steps;
     summary.total_return += r.reward;
     summary.episode_ended = r.absorbing || r.timeout;
@@ -202,38 +272,142 @@ OpenLoopSummary RunOpenLoop(Environment& env, uint64_t seed, bool test,
   return summary;
 }
 
+namespace {
+
+// The output stream: `out`, or the file args.output_path (opened here).
+std::ostream& OpenOutput(const OpenLoopArgs& args, std::ostream& out,
+                         std::ofstream* file) {
+  if (args.output_path.empty()) return out;
+  file->open(args.output_path);
+  if (!*file) {
+    throw std::invalid_argument("cannot write output file '" +
+                                args.output_path + "'");
+  }
+  return *file;
+}
+
+void ReportSummary(const std::string& name, const OpenLoopSummary& summary,
+                   std::ostream& err) {
+  err << "hbf-openloop: " << name << ", " << summary.steps << " steps, return "
+      << FormatDouble(summary.total_return) << "\n";
+  if (summary.unused_actions > 0) {
+    err << "hbf-openloop: the episode ended after step " << summary.steps
+        << "; the remaining " << summary.unused_actions
+        << " action rows were not used\n";
+  } else if (!summary.episode_ended) {
+    err << "hbf-openloop: the actions ran out before the episode ended\n";
+  }
+}
+
+// A fresh run id for the plant to bind to: random, positive, below 2^61.
+int64_t FreshRunId() {
+  std::random_device device;
+  const uint64_t high = device();
+  const uint64_t low = device();
+  return static_cast<int64_t>((high << 28) + low + 1);
+}
+
+// --env external: joins the plant, drives it in lockstep, stops it.
+int RunExternal(const OpenLoopArgs& args, std::ostream& out,
+                std::ostream& err) {
+  ResolveRunKey(args.lcm_url, args.key_file, args.insecure);
+  std::ofstream file;
+  std::ostream& csv = OpenOutput(args, out, &file);
+  std::unique_ptr<LcmBus> bus;
+  try {
+    bus = std::make_unique<LcmBus>(args.lcm_url);
+  } catch (const std::runtime_error& e) {
+    err << "hbf-openloop: error: LCM cannot start on " << args.lcm_url << ": "
+        << e.what() << "\n";
+    return kExitFailure;
+  }
+  ConfigureRunKey(bus.get(), args.key_file, args.insecure, "[hbf-openloop]");
+  PlantSession::Options options;
+  options.run_id = FreshRunId();
+  options.plant_name = args.plant_name;
+  options.realtime = false;
+  options.resend_us = 1'000'000;
+  options.timeout_us = 3'000'000;
+  bus->SetRunFilter(options.run_id);
+  InstallStopHandlers();
+  LcmBus* const b = bus.get();
+  ExternalPlant plant(
+      b, options,
+      [b](int64_t timeout_us) {
+        b->HandleTimeoutUs(timeout_us);
+        return !StopRequested();
+      },
+      "[hbf-openloop]");
+  const std::string wanted = args.plant_name.empty()
+                                 ? std::string("a plant (any name)")
+                                 : "plant " + args.plant_name;
+  err << "hbf-openloop: waiting for " << wanted << " on " << args.lcm_url
+      << " (run " << options.run_id << ")\n";
+  try {
+    plant.Join(MonotonicMicros() +
+               static_cast<int64_t>(args.join_timeout_s * 1e6));
+  } catch (const PlantError&) {
+    if (StopRequested()) {
+      err << "hbf-openloop: stopped while waiting for " << wanted << "\n";
+      return kExitStopped;
+    }
+    err << "hbf-openloop: error: no " << wanted << " joined on " << args.lcm_url
+        << " within --join-timeout-s = " << FormatDouble(args.join_timeout_s)
+        << " s";
+    if (!plant.session().last_spec_error().empty()) {
+      err << "; refused: " << plant.session().last_spec_error();
+    }
+    err << "\n";
+    return kExitFailure;
+  }
+  const EnvSpec& spec = plant.Spec();
+  err << "hbf-openloop: plant " << spec.name << " joined: action "
+      << spec.action_dim << ", state " << spec.state_dim << ", observation "
+      << spec.observation_dim << " (" << spec.encoded_dim
+      << " encoded), time limit " << spec.max_episode_steps << " steps\n";
+  OpenLoopSummary summary;
+  try {
+    const std::vector<Eigen::VectorXd> actions =
+        ReadActionFile(args.actions_path, spec.action_dim);
+    summary = RunOpenLoop(plant, args.seed, args.test, actions, csv,
+                          /*clip_to_bounds=*/true);
+  } catch (const std::runtime_error& e) {
+    // The plant was lost (PlantError), or the bus failed.
+    plant.Stop();
+    err << "hbf-openloop: error: " << e.what() << "\n"
+        << "hbf-openloop: " << plant.Describe() << "\n";
+    return StopRequested() ? kExitStopped : kExitFailure;
+  } catch (...) {
+    plant.Stop();  // a bad action file: the plant need not wait for us
+    throw;
+  }
+  plant.Stop();
+  if (!csv) throw std::runtime_error("writing the trajectory failed");
+  ReportSummary(spec.name, summary, err);
+  err << "hbf-openloop: " << plant.Describe() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
 int OpenLoopMain(int argc, const char* const* argv, std::ostream& out,
                  std::ostream& err) {
   try {
     const std::optional<OpenLoopArgs> args = ParseOpenLoopArgs(argc, argv, out);
     if (!args) return 0;
+    if (args->env == kExternalEnv) return RunExternal(*args, out, err);
     const std::unique_ptr<Environment> env =
         MakeEnvironment(args->env, args->env_options);
     const std::vector<Eigen::VectorXd> actions =
         ReadActionFile(args->actions_path, env->Spec().action_dim);
     std::ofstream file;
-    if (!args->output_path.empty()) {
-      file.open(args->output_path);
-      if (!file) {
-        throw std::invalid_argument("cannot write output file '" +
-                                    args->output_path + "'");
-      }
-    }
-    std::ostream& csv = args->output_path.empty() ? out : file;
+    std::ostream& csv = OpenOutput(*args, out, &file);
     const OpenLoopSummary summary =
         RunOpenLoop(*env, args->seed, args->test, actions, csv);
     if (!csv) {
       throw std::runtime_error("writing the trajectory failed");
     }
-    err << "hbf-openloop: " << args->env << ", " << summary.steps
-        << " steps, return " << FormatDouble(summary.total_return) << "\n";
-    if (summary.unused_actions > 0) {
-      err << "hbf-openloop: the episode ended after step " << summary.steps
-          << "; the remaining " << summary.unused_actions
-          << " action rows were not used\n";
-    } else if (!summary.episode_ended) {
-      err << "hbf-openloop: the actions ran out before the episode ended\n";
-    }
+    ReportSummary(args->env, summary, err);
     return 0;
   } catch (const std::invalid_argument& e) {
     err << "hbf-openloop: error: " << e.what() << "\n";

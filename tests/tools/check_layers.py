@@ -20,7 +20,9 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 # Files of each folder that are not part of its algorithm library: process
 # adapters, mains and tools, which sit above the protocol layer.
 NOT_ALGORITHMS = {
-    "sim": {"sim_process", "sim_main", "openloop_main"},
+    # hbf_openloop (the open-loop tool) drives plant processes over the bus
+    # with --env external.
+    "sim": {"sim_process", "sim_main", "openloop", "openloop_main"},
     "learner": {"learner_process", "learner_main", "train_single_main",
                 "single_trainer"},
     # hbf_arbiter_offline (the offline tool) reads LCM logs.
