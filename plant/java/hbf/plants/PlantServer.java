@@ -169,13 +169,9 @@ public final class PlantServer {
     System.err.printf(
         "%s plant %s ready on %s%n",
         LOG, spec.name, url.isEmpty() ? defaultUrlDescription() : url);
-    int code = EXIT_OK;
-    try {
-      code = serve();
-    } finally {
-      lcm.close();
-    }
-    return code;
+    // LCM is not closed: its receive thread would complain of the closed
+    // socket; the process ends right after.
+    return serve();
   }
 
   private static String defaultUrlDescription() {
