@@ -40,12 +40,23 @@ function(hbf_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Every process a whole-run test may start (tests/integration, tests/plant,
+# ...): those tests depend on them all. The Java plant is built only where
+# Java was found (plant/CMakeLists.txt).
+set(HBF_PROCESS_TARGETS hbf-sim hbf-arbiter hbf-learner hbf-arbiter-offline
+    hbf-openloop hbf-train-single hbf-logger hbf-checkpoint hbf-plant
+    hbf-test-lcm-probe)
+if(TARGET hbf_java_plant)
+  list(APPEND HBF_PROCESS_TARGETS hbf_java_plant)
+endif()
+
 add_subdirectory(common)
 add_subdirectory(lcmtypes)
 add_subdirectory(sim)
 add_subdirectory(learner)
 add_subdirectory(arbiter)
 add_subdirectory(run)
+add_subdirectory(plant)
 add_subdirectory(monitor)
 add_subdirectory(python)
 add_subdirectory(integration)

@@ -1,8 +1,6 @@
 # Whole-run tests: real processes over real LCM, each test in its own
-# network namespace. They need every process binary built.
-set(HBF_PROCESS_TARGETS hbf-sim hbf-arbiter hbf-learner hbf-arbiter-offline
-    hbf-openloop hbf-train-single hbf-logger hbf-checkpoint
-    hbf-test-lcm-probe)
+# network namespace. They need every process binary built
+# (HBF_PROCESS_TARGETS, tests/CMakeLists.txt).
 
 hbf_test(whole_run_test LIBS hbf_bus NETNS TIMEOUT 900 LABELS integration)
 add_dependencies(whole_run_test ${HBF_PROCESS_TARGETS})
