@@ -164,8 +164,18 @@ start() {  # start NAME LOG COMMAND...
   "$@" >"$logfile" 2>&1 &
   pids+=($!); names+=("$name")
 }
+plant_group=""
+# Stops the plant (--plant-cmd: its whole process group).
+stop_plant() {
+  local i
+  for i in "${!pids[@]}"; do
+    [ "${names[$i]}" = plant ] || continue
+    if [ -n "$plant_group" ]; then kill -TERM -- "-$plant_group" 2>/dev/null; else kill -TERM "${pids[$i]}" 2>/dev/null; fi
+  done
+}
 stop_all() {
   local p
+  stop_plant
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for _ in $(seq 1 100); do
     local alive=0
@@ -173,6 +183,7 @@ stop_all() {
     [ "$alive" -eq 0 ] && return
     sleep 0.1
   done
+  [ -n "$plant_group" ] && kill -KILL -- "-$plant_group" 2>/dev/null
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
 }
 stopped=0
@@ -229,7 +240,10 @@ if [ -n "$plant" ]; then
   [ "$(value run realtime_priority)" = false ] && plant_args+=(--no-realtime-priority)
   start plant "$out/logs/plant.log" "$build_dir/plant/hbf-plant" "${plant_args[@]}"
 elif [ -n "$plant_cmd" ]; then
-  start plant "$out/logs/plant.log" env LCM_DEFAULT_URL="$url" bash -c "$plant_cmd"
+  # A session of its own: a stop reaches every process of the command
+  # (a compound command's bash would otherwise take it alone).
+  start plant "$out/logs/plant.log" setsid env LCM_DEFAULT_URL="$url" bash -c "$plant_cmd"
+  plant_group=${pids[-1]}
 fi
 start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out"
 # --rejoin-timeout 0: these members share the host with hbf-sim, and this
@@ -349,7 +363,7 @@ for tick in $(seq 1 300); do
     if [ "${names[$i]}" = plant ] && [ "$tick" -eq 20 ] && kill -0 "${pids[$i]}" 2>/dev/null; then
       # A plant ends on the sim's stop command; one that never joined, or
       # serves runs on, gets no stop: two seconds after the sim, this is.
-      kill -TERM "${pids[$i]}" 2>/dev/null; plant_stopped=1
+      stop_plant; plant_stopped=1
     fi
     kill -0 "${pids[$i]}" 2>/dev/null && alive=1
   done

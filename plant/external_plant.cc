@@ -64,11 +64,11 @@ void ExternalPlant::Report(const std::string& refusal) {
                    : "");
 }
 
-void ExternalPlant::Join(int64_t deadline_us) {
+void ExternalPlant::Join(int64_t deadline_us, const std::string& timeout_name) {
   while (!session_.joined()) {
     const int64_t left = deadline_us - MonotonicMicros();
     if (left <= 0) {
-      std::string why = "no plant joined within run.start_timeout_s";
+      std::string why = "no plant joined within " + timeout_name;
       if (!session_.last_spec_error().empty()) {
         why += "; refused: " + session_.last_spec_error();
       }
@@ -117,8 +117,18 @@ void ExternalPlant::Reset(bool test_episode) {
 StepResult ExternalPlant::Step(
     const Eigen::Ref<const Eigen::VectorXd>& action) {
   const bool realtime = session_.last_command().realtime;
+  // The action comes rounded to float32 (the wire of step_t and
+  // final_action_t): a bound that float32 cannot hold (0.1) may be
+  // exceeded by the rounding, which the plant would refuse. Into the bounds
+  // again, in double; a plain loop (GCC 12 warns falsely about Eigen's
+  // vectorised min/max).
+  Eigen::VectorXd sent = action;
+  for (Eigen::Index i = 0; i < sent.size(); ++i) {
+    sent[i] =
+        std::min(std::max(sent[i], spec_.action_min[i]), spec_.action_max[i]);
+  }
   if (!realtime || next_action_fresh_) {
-    Publish(session_.Act(action, MonotonicMicros()));
+    Publish(session_.Act(sent, MonotonicMicros()));
   } else {
     session_.AwaitNextTick(MonotonicMicros());
   }
@@ -134,7 +144,11 @@ StepResult ExternalPlant::Step(
     result.timeout = true;
     session_.CountForcedTimeout();
   }
-  if (realtime) result.applied_action = ToEigen(s.applied_action);
+  if (realtime) {
+    result.applied_action = ToEigen(s.applied_action);
+  } else if (sent != action) {
+    result.applied_action = sent;
+  }
   return result;
 }
 

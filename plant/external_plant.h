@@ -38,8 +38,9 @@ class ExternalPlant final : public Environment {
                 std::string log_prefix);
 
   /// Waits for the plant's spec until `deadline_us` (monotonic). Throws
-  /// PlantError saying why none could be joined.
-  void Join(int64_t deadline_us);
+  /// PlantError saying why none could be joined; `timeout_name` names the
+  /// limit in it (e.g. "run.start_timeout_s").
+  void Join(int64_t deadline_us, const std::string& timeout_name);
 
   const EnvSpec& Spec() const override { return spec_; }
   /// The seed travels with every reset; the plant seeds itself once.

@@ -318,9 +318,13 @@ int PlantServer::Impl::Run() {
   if (!error.empty()) {
     throw std::invalid_argument("the plant's description: " + error);
   }
-  safe_action_ = Eigen::VectorXd::Zero(spec_.action_dim)
-                     .cwiseMax(description_.action_min)
-                     .cwiseMin(description_.action_max);
+  // Zero clamped into the bounds; a plain loop (GCC 12 warns falsely
+  // about Eigen's vectorised min/max).
+  safe_action_ = Eigen::VectorXd::Zero(spec_.action_dim);
+  for (int i = 0; i < spec_.action_dim; ++i) {
+    safe_action_[i] = std::min(std::max(0.0, description_.action_min[i]),
+                               description_.action_max[i]);
+  }
   bus_ = std::make_unique<LcmBus>(options_.lcm_url);
   ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
                   options_.log_prefix);

@@ -344,8 +344,9 @@ int RunExternal(const OpenLoopArgs& args, std::ostream& out,
   err << "hbf-openloop: waiting for " << wanted << " on " << args.lcm_url
       << " (run " << options.run_id << ")\n";
   try {
-    plant.Join(MonotonicMicros() +
-               static_cast<int64_t>(args.join_timeout_s * 1e6));
+    plant.Join(
+        MonotonicMicros() + static_cast<int64_t>(args.join_timeout_s * 1e6),
+        "--join-timeout-s");
   } catch (const PlantError&) {
     if (StopRequested()) {
       err << "hbf-openloop: stopped while waiting for " << wanted << "\n";

@@ -201,8 +201,9 @@ bool SimProcess::Impl::JoinPlant() {
                    : ("plant " + config_.plant_name).c_str(),
                bus_->url().c_str());
   try {
-    external_->Join(MonotonicMicros() +
-                    static_cast<int64_t>(config_.start_timeout_s * 1e6));
+    external_->Join(
+        MonotonicMicros() + static_cast<int64_t>(config_.start_timeout_s * 1e6),
+        "run.start_timeout_s");
     const EnvSpec& spec = env_->Spec();
     if (config_.realtime && config_.control_period_ms <= 0) {
       // The plant's control step, announced like an environment's.
@@ -376,8 +377,8 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   msg.seq = announce_seq_++;
   msg.phase = phase_;
   // A plant process is named by its own name: external:NAME.
-  msg.env = external_ ? std::string(kExternalEnv) + ":" + spec.name
-                      : config_.env;
+  msg.env =
+      external_ ? std::string(kExternalEnv) + ":" + spec.name : config_.env;
   msg.observation_dim = spec.encoded_dim;
   msg.state_dim = spec.state_dim;
   msg.action_dim = spec.action_dim;

@@ -596,6 +596,39 @@ TEST_P(PlantProtocolTest, RealTimeTicksHoldOrApplyTheActForTheNewestState) {
   EXPECT_EQ(plant->Wait(10), 0) << plant->Output();
 }
 
+// A real-time reset whose start state was lost is repeated by hbf-sim:
+// answered with the start state again before the first tick, and after it
+// (the plant ticked on, the sim still awaits a start) a new start.
+TEST_P(PlantProtocolTest, RealTimeRepeatedResetGivesAStartStateAgain) {
+  const std::string dir =
+      FreshDir(std::string("plant_protocol_reset_") + KindName(GetParam()));
+  auto plant = StartPlant(dir);
+  Send(kRun, 0, plant_command_t::RESET, {}, -1, /*realtime=*/true);
+  ASSERT_TRUE(Serve([&] { return Answer(0, 0) != nullptr; }, 5));
+  // Ticks come (episode_step 1, 2, ...) while nothing acts.
+  ASSERT_TRUE(Serve([&] { return states_.back().episode_step >= 3; }, 5));
+  const size_t before = states_.size();
+  Send(kRun, 0, plant_command_t::RESET, {}, -1, /*realtime=*/true);
+  ASSERT_TRUE(Serve(
+      [&] {
+        for (size_t i = before; i < states_.size(); ++i) {
+          if (states_[i].episode_step == 0) return true;
+        }
+        return false;
+      },
+      5))
+      << plant->Output();
+  for (size_t i = before; i < states_.size(); ++i) {
+    if (states_[i].episode_step != 0) continue;
+    EXPECT_EQ(states_[i].command_seq, 0);
+    EXPECT_FALSE(states_[i].has_transition);
+    EXPECT_GT(states_[i].seq, states_[before - 1].seq);
+    break;
+  }
+  Send(kRun, 1, plant_command_t::STOP, {}, -1, true);
+  EXPECT_EQ(plant->Wait(10), 0) << plant->Output();
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Plants, PlantProtocolTest,
     ::testing::Values(PlantKind{"pendulum_java", true, true, 2},

@@ -307,13 +307,16 @@ public final class PlantServer {
       return;
     }
     if (c.seq <= lastCommandSeq) {
-      // A repeat (lockstep: the answer was lost): the same answer again,
-      // never a second step.
-      if (c.seq == lastCommandSeq
-          && c.kind != plant_command_t.STOP
-          && !c.realtime
-          && lastState != null
-          && answeredSeq == c.seq) {
+      if (c.seq != lastCommandSeq || c.kind == plant_command_t.STOP) return;
+      if (c.kind == plant_command_t.RESET && c.realtime && inEpisode && episodeStep > 0) {
+        // Real time: the start state was lost and the plant has ticked on
+        // since; the sim still awaits a start: begin the episode again.
+        onReset(c);
+        return;
+      }
+      // A repeat (the answer was lost): the same answer again, never a
+      // second step.
+      if (lastState != null && answeredSeq == c.seq && (!c.realtime || episodeStep == 0)) {
         lastState.utime = wallMicros();
         lcm.publish(STATE_CHANNEL, lastState);
       }
