@@ -7,6 +7,8 @@
 # * -DHBF_FUZZ=ON with clang: fuzz_<target>, the libFuzzer binary, with
 #   AddressSanitizer and UndefinedBehaviorSanitizer (tests/fuzz/fuzz.sh
 #   builds and runs them).
+# * fuzz_bus_seeds writes the seeds of bus_receive (bus_seeds_main.cc): run
+#   it when a message type is added.
 set(HBF_FUZZ_TARGETS auth_verify bus_receive checkpoint lcm_log proposal_csv
     settings)
 set(HBF_FUZZ_LIBS_auth_verify hbf_bus)
@@ -32,3 +34,6 @@ foreach(target IN LISTS HBF_FUZZ_TARGETS)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()
+
+add_executable(fuzz_bus_seeds bus_seeds_main.cc)
+target_link_libraries(fuzz_bus_seeds PRIVATE hbf_base hbf_lcmtypes)

@@ -1,8 +1,12 @@
 // Fuzz target bus_receive: one datagram of any message type through
 // LcmBus's receive path (the run-id peek, the bounded wire check, lcm-gen's
 // decoder, the handler), over memq:// so that the real subscription code
-// runs. Input: one byte choosing the type (of hbf/wire_rules.hpp's list),
-// then the encoded message.
+// runs. Input: one byte, then the encoded message. The message goes to
+// the type whose fingerprint it starts with; one that starts with no
+// type's fingerprint goes to type number byte % kNumWireTypes of
+// hbf/wire_rules.hpp's list (file-name order), so that a seed stays with
+// its type when a type is added (tests/fuzz/bus_seeds_main.cc writes the
+// seeds).
 //
 // Checked: every datagram is counted exactly once (delivered, undecodable
 // or foreign); a delivered message is no larger than the datagram; and
@@ -56,6 +60,26 @@ void Differential(const uint8_t* data, size_t size) {
   }
 }
 
+// The type number of `message`: that of the type whose fingerprint it
+// starts with, else `choice` % kNumWireTypes.
+template <class... T>
+int TypeOf(uint8_t choice, const uint8_t* message, size_t size,
+           WireTypeList<T...>) {
+  int found = -1;
+  if (size >= 8) {
+    uint64_t fingerprint = 0;
+    for (int i = 0; i < 8; ++i) fingerprint = (fingerprint << 8) | message[i];
+    int index = 0;
+    ((found < 0 && static_cast<uint64_t>(WireRules<T>::Layout().fingerprint) ==
+                       fingerprint
+          ? found = index
+          : 0,
+      ++index),
+     ...);
+  }
+  return found >= 0 ? found : choice % kNumWireTypes;
+}
+
 template <class... T>
 void DifferentialOf(int wanted, const uint8_t* data, size_t size,
                     WireTypeList<T...>) {
@@ -80,9 +104,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using hbf::BusCounters;
   if (size < 1 || size > 65536) return 0;
   hbf::Harness* h = hbf::GetHarness();
-  const int type = data[0] % hbf::kNumWireTypes;
   const uint8_t* message = data + 1;
   const size_t message_size = size - 1;
+  const int type =
+      hbf::TypeOf(data[0], message, message_size, hbf::AllWireTypes{});
   hbf::DifferentialOf(type, message, message_size, hbf::AllWireTypes{});
 
   const BusCounters& c = h->bus.counters();

@@ -5,11 +5,11 @@
 #
 #   tests/fuzz/fuzz.sh SECONDS [--build-dir DIR] [--jobs N] [TARGET...]
 #
-# TARGET: bus_receive checkpoint lcm_log proposal_csv settings (default:
-# all). The build goes to DIR (default <repository>/build-fuzz). Each target
-# starts from its committed corpus (tests/fuzz/corpus/<target>/), copied to
-# DIR/fuzz-corpus/<target>/ where the inputs it finds accumulate across
-# runs; findings (crash-*, leak-*, timeout-*, oom-*) go to
+# TARGET: auth_verify bus_receive checkpoint lcm_log proposal_csv settings
+# (default: all). The build goes to DIR (default <repository>/build-fuzz).
+# Each target starts from its committed corpus (tests/fuzz/corpus/<target>/),
+# copied to DIR/fuzz-corpus/<target>/ where the inputs it finds accumulate
+# across runs; findings (crash-*, leak-*, timeout-*, oom-*) go to
 # DIR/fuzz-findings/<target>/. Add a minimised finding to the committed
 # corpus once it is fixed: ctest fuzz_corpus_<target> replays it in every
 # build. Exit code 1 when any target found something.

@@ -11,6 +11,9 @@
 #include "hbf/episode_result_t.hpp"
 #include "hbf/final_action_t.hpp"
 #include "hbf/learner_status_t.hpp"
+#include "hbf/plant_command_t.hpp"
+#include "hbf/plant_spec_t.hpp"
+#include "hbf/plant_state_t.hpp"
 #include "hbf/proposal_t.hpp"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
@@ -207,6 +210,70 @@ TEST(LcmTypesRoundTripTest, CheckpointRequest) {
   m.run_id = 2;
   m.member = -1;
   m.tag = "mid-run";
+  ExpectRoundTrip(m);
+}
+
+TEST(LcmTypesRoundTripTest, PlantSpec) {
+  plant_spec_t m{};
+  m.utime = 1;
+  m.run_id = 0;
+  m.seq = 3;
+  m.protocol_version = 1;
+  m.name = "pendulum";
+  m.control_step_s = 0.03;
+  m.max_episode_steps = 100;
+  m.action_dim = 1;
+  m.action_min = {-3.0};
+  m.action_max = {3.0};
+  m.state_dim = 2;
+  m.encoding = plant_spec_t::ENCODE_RAW;
+  m.observation_dim = 2;
+  m.observation_min = {-3.14, -12.0};
+  m.observation_max = {3.14, 12.0};
+  m.sin_cos = {true, false};
+  ExpectRoundTrip(m);
+}
+
+TEST(LcmTypesRoundTripTest, PlantCommand) {
+  plant_command_t m{};
+  m.utime = 1;
+  m.run_id = 2;
+  m.seq = 3;
+  m.plant = "pendulum";
+  m.kind = plant_command_t::ACT;
+  m.realtime = true;
+  m.tick_period_us = 30000;
+  m.test = false;
+  m.seed = 7;
+  m.episode = 4;
+  m.state_seq = 11;
+  m.action_dim = 2;
+  m.action = {0.5, -0.25};
+  ExpectRoundTrip(m);
+}
+
+TEST(LcmTypesRoundTripTest, PlantState) {
+  plant_state_t m{};
+  m.utime = 1;
+  m.run_id = 2;
+  m.seq = 12;
+  m.command_seq = 3;
+  m.plant = "pendulum";
+  m.plant_time_us = 123456;
+  m.tick_late_us = 42;
+  m.episode = 4;
+  m.episode_step = 5;
+  m.has_transition = true;
+  m.reward = -1.5;
+  m.absorbing = false;
+  m.timeout = true;
+  m.action_held = true;
+  m.action_dim = 1;
+  m.applied_action = {0.75};
+  m.observation_dim = 3;
+  m.observation = {0.1, 0.2, 0.3};
+  m.state_dim = 2;
+  m.state = {3.14, -1.0};
   ExpectRoundTrip(m);
 }
 
