@@ -14,7 +14,9 @@ target_compile_options(hbf_arbiter PRIVATE -ffp-contract=off)
 # Offline re-arbitration over recorded proposals (CSV or LCM log): the
 # proposals CSV reader, the decisions CSV writer, LCM-log events, the replay
 # engine and the command line. It reads a logged run as the online arbiter
-# joins one (hbf_joined_run, hbf_protocol), without the bus.
+# joins one (hbf_joined_run, hbf_protocol), without a bus; with a run key it
+# verifies each event as a bus verifies a received message (hbf_bus's
+# message_auth).
 add_library(hbf_arbiter_offline STATIC
   decision_csv_writer.cc
   lcm_log_events.cc
@@ -22,7 +24,7 @@ add_library(hbf_arbiter_offline STATIC
   offline_replay.cc
   proposal_csv_reader.cc)
 target_link_libraries(hbf_arbiter_offline
-  PUBLIC hbf_arbiter hbf_joined_run hbf_protocol hbf_lcmtypes
+  PUBLIC hbf_arbiter hbf_joined_run hbf_protocol hbf_lcmtypes hbf_bus
          Boost::program_options)
 
 add_executable(hbf-arbiter-offline offline_main.cc)

@@ -11,6 +11,7 @@
 
 #include "arbiter/lcm_log_events.h"
 #include "common/channels.h"
+#include "common/key_file.h"
 
 namespace hbf {
 namespace {
@@ -23,10 +24,16 @@ const char kUsage[] =
     "         [--percentile X] [--select K] [--radius X] [--dcr-delta X]\n"
     "         [--action-min A,B,..] [--action-max A,B,..] [--members N]\n"
     "         [--run-id ID] [--online-presence] [--compare] [--output FILE]\n"
+    "         [--key-file FILE]\n"
     "       hbf-arbiter-offline --input FILE.lcmlog --count-channels\n"
+    "         [--key-file FILE]\n"
     "Replays recorded proposals through an ensemble strategy and writes\n"
     "step,test,a0..,safe,active,ma_0.. per decided step (docs/strategies.md).\n"
-    "Exit codes: 0 done, 1 --compare found a difference, 2 bad input.\n";
+    "With --key-file, only the log events that authenticate with the run key\n"
+    "are read (docs/security.md).\n"
+    "Exit codes: 0 done, 1 --compare found a difference, 2 bad input (or no\n"
+    "event verifies with --key-file), 3 done, but --key-file refused events\n"
+    "(left out, counted in the summary).\n";
 
 // "A,B,.." as finite numbers ("" = not given). Local number parsing: a
 // shared parser for hbf is planned and replaces this spot.
@@ -103,20 +110,30 @@ po::options_description MakeOptions(RawOptions* raw) {
   add("compare", po::bool_switch(&r.compare),
       "log mode: compare with the online HBF_ACTION, exit 1 on a "
       "difference");
+  add("key-file", po::value(&o.key_file),
+      "log mode: the run key (hbf-keygen); verify every event's MAC and "
+      "sequence and leave out those that fail");
   add("count-channels", po::bool_switch(&o.count_channels),
       "log mode: print 'CHANNEL EVENTS' for every channel of the log (its "
       "whole events) and nothing else");
   return desc;
 }
 
-// Prints "CHANNEL EVENTS" per channel of the log at `path`, by name.
-int CountLogChannels(const std::string& path, std::ostream& out,
-                     std::ostream& err) {
+// Prints "CHANNEL EVENTS" per channel of the log at `path`, by name (with
+// `key`: of the events that authenticate).
+int CountLogChannels(const std::string& path, const RunKey* key,
+                     std::ostream& out, std::ostream& err) {
   std::map<std::string, int64_t> counts;
-  const LogExtent extent = ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
-    counts[e.channel]++;
-    return true;
-  });
+  LogAuth auth;
+  auth.key = key;
+  const LogExtent extent = ForEachLogEvent(
+      path,
+      [&](const lcm::LogEvent& e) {
+        counts[e.channel]++;
+        return true;
+      },
+      &auth);
+  RequireSomeVerified(path, auth);
   if (extent.cut()) {
     err << "hbf-arbiter-offline: warning: " << CutWarning(path, extent) << "\n";
   }
@@ -125,7 +142,8 @@ int CountLogChannels(const std::string& path, std::ostream& out,
   }
   err << "hbf-arbiter-offline: " << path << ": " << extent.events
       << " events on " << counts.size() << " channels\n";
-  return 0;
+  PrintLogAuth(auth, err);
+  return auth.refused() > 0 ? kExitEventsRefused : 0;
 }
 
 std::string Usage() {
@@ -171,6 +189,14 @@ OfflineToolOptions ParseOfflineToolOptions(
     throw std::invalid_argument("--format '" + o.format +
                                 "' is not one of csv, lcmlog");
   }
+  if (vm.count("key-file")) {
+    if (o.format != "lcmlog") {
+      throw std::invalid_argument(
+          "--key-file verifies an LCM log; a proposals CSV carries no "
+          "authentication");
+    }
+    o.replay.key = ReadKeyFile(o.key_file);
+  }
   return o;
 }
 
@@ -187,7 +213,9 @@ int RunOfflineTool(const std::vector<std::string>& args, std::ostream& err) {
             "--count-channels reads an LCM log, not "
             "a CSV file");
       }
-      return CountLogChannels(o.replay.input, std::cout, err);
+      return CountLogChannels(o.replay.input,
+                              o.replay.key ? &*o.replay.key : nullptr,
+                              std::cout, err);
     }
     if (o.format == "csv") return ReplayProposalCsv(o.replay, std::cout, err);
     return ReplayLcmLog(o.replay, std::cout, err);

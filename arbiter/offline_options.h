@@ -13,7 +13,8 @@ namespace hbf {
 struct OfflineToolOptions {
   bool help = false;
   bool count_channels = false;  // log mode: count the events per channel
-  std::string format;  // "csv" or "lcmlog"; from the extension if not given
+  std::string format;    // "csv" or "lcmlog"; from the extension if not given
+  std::string key_file;  // --key-file: the run key, read into replay.key
   OfflineReplayOptions replay;
 };
 
@@ -27,7 +28,9 @@ OfflineToolOptions ParseOfflineToolOptions(
 /// command-line arguments `args` (without the program name). Writes the
 /// decisions to --output (default stdout), the summary and errors to `err`.
 /// Returns the exit code: 0 done, 1 --compare found a differing step, 2 bad
-/// input or arguments.
+/// input or arguments (with --key-file: also a log not one event of which
+/// verifies), 3 (kExitEventsRefused) done, but --key-file refused events of
+/// the log, which were left out.
 int RunOfflineTool(const std::vector<std::string>& args, std::ostream& err);
 
 }  // namespace hbf

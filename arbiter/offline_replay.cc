@@ -74,23 +74,32 @@ struct LogScan {
 
 // The announcement of the run to replay, read as the online arbiter reads
 // it.
-JoinedRun FindRun(const std::string& path, std::optional<int64_t> run_id) {
+JoinedRun FindRun(const std::string& path, std::optional<int64_t> run_id,
+                  const RunKey* key) {
   run_announce_t announce{};
   bool found = false;
-  const LogExtent extent = ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
-    if (e.channel != kRunChannel) return true;
-    run_announce_t msg{};
-    DecodeLogEvent(path, e, &msg);
-    if (run_id && msg.run_id != *run_id) return true;
-    announce = msg;
-    found = true;
-    return false;
-  });
+  LogAuth auth;
+  auth.key = key;
+  const LogExtent extent = ForEachLogEvent(
+      path,
+      [&](const lcm::LogEvent& e) {
+        if (e.channel != kRunChannel) return true;
+        run_announce_t msg{};
+        DecodeLogEvent(path, e, &msg);
+        if (run_id && msg.run_id != *run_id) return true;
+        announce = msg;
+        found = true;
+        return false;
+      },
+      &auth);
   if (!found) {
+    RequireSomeVerified(path, auth);
     throw std::runtime_error(
-        path + ": no HBF_RUN announcement" +
+        path + ": no " + (key != nullptr ? "authenticated " : "") +
+        "HBF_RUN announcement" +
         (run_id ? " for run " + std::to_string(*run_id) : std::string()) +
-        (extent.cut() ? " (" + CutWarning(path, extent) + ")" : ""));
+        (extent.cut() ? " (" + CutWarning(path, extent) + ")" : "") +
+        (key != nullptr ? " (" + DescribeLogAuth(auth) + ")" : ""));
   }
   const std::string which =
       path + ": HBF_RUN of run " + std::to_string(announce.run_id);
@@ -107,9 +116,10 @@ JoinedRun FindRun(const std::string& path, std::optional<int64_t> run_id) {
   }
 }
 
-LogScan ScanLog(const std::string& path, std::optional<int64_t> run_id) {
+LogScan ScanLog(const std::string& path, std::optional<int64_t> run_id,
+                const RunKey* key) {
   LogScan scan;
-  scan.run = FindRun(path, run_id);
+  scan.run = FindRun(path, run_id, key);
   const int64_t id = scan.run.announce.run_id;
   const int n = scan.run.num_members;
   const int k = scan.run.action_dim;
@@ -119,22 +129,27 @@ LogScan ScanLog(const std::string& path, std::optional<int64_t> run_id) {
   std::map<int64_t, size_t> action_index;
   std::vector<final_action_t> actions;
   std::map<int64_t, bool> proposal_steps;
-  ForEachLogEvent(path, [&](const lcm::LogEvent& e) {
-    if (e.channel == kActionChannel) {
-      final_action_t msg{};
-      DecodeLogEvent(path, e, &msg);
-      if (msg.run_id != id || action_index.count(msg.step)) return true;
-      action_index[msg.step] = actions.size();
-      actions.push_back(std::move(msg));
-    } else if (IsProposalChannel(e.channel)) {
-      proposal_t msg{};
-      DecodeLogEvent(path, e, &msg);
-      if (msg.run_id == id && !proposal_steps.count(msg.step)) {
-        proposal_steps[msg.step] = msg.test;
-      }
-    }
-    return true;
-  });
+  LogAuth auth;
+  auth.key = key;
+  ForEachLogEvent(
+      path,
+      [&](const lcm::LogEvent& e) {
+        if (e.channel == kActionChannel) {
+          final_action_t msg{};
+          DecodeLogEvent(path, e, &msg);
+          if (msg.run_id != id || action_index.count(msg.step)) return true;
+          action_index[msg.step] = actions.size();
+          actions.push_back(std::move(msg));
+        } else if (IsProposalChannel(e.channel)) {
+          proposal_t msg{};
+          DecodeLogEvent(path, e, &msg);
+          if (msg.run_id == id && !proposal_steps.count(msg.step)) {
+            proposal_steps[msg.step] = msg.test;
+          }
+        }
+        return true;
+      },
+      &auth);
 
   if (!actions.empty()) {
     scan.has_online = true;
@@ -226,7 +241,8 @@ int ReplayProposalCsv(const OfflineReplayOptions& o, std::ostream& out,
 
 int ReplayLcmLog(const OfflineReplayOptions& o, std::ostream& out,
                  std::ostream& err) {
-  const LogScan scan = ScanLog(o.input, o.run_id);
+  const RunKey* key = o.key ? &*o.key : nullptr;
+  const LogScan scan = ScanLog(o.input, o.run_id, key);
   const int64_t run_id = scan.run.announce.run_id;
   const int n = scan.run.num_members;
   const int k = scan.run.action_dim;
@@ -322,8 +338,11 @@ int ReplayLcmLog(const OfflineReplayOptions& o, std::ostream& out,
     ++next;
   };
 
-  const LogExtent extent =
-      ForEachLogEvent(o.input, [&](const lcm::LogEvent& e) {
+  LogAuth auth;
+  auth.key = key;
+  const LogExtent extent = ForEachLogEvent(
+      o.input,
+      [&](const lcm::LogEvent& e) {
         int64_t event_step;
         if (e.channel == kActionChannel) {
           final_action_t msg{};
@@ -367,7 +386,8 @@ int ReplayLcmLog(const OfflineReplayOptions& o, std::ostream& out,
           decide_next();
         }
         return true;
-      });
+      },
+      &auth);
   while (next < steps.size()) decide_next();
   writer.Finish();
 
@@ -385,6 +405,7 @@ int ReplayLcmLog(const OfflineReplayOptions& o, std::ostream& out,
       << ignored.late << ", duplicate " << ignored.duplicate << ", bad member "
       << ignored.bad_member << ", missing online " << ignored.offline_presence
       << "\n";
+  PrintLogAuth(auth, err);
   if (o.compare) {
     err << "compare: " << matching << " of " << totals.steps
         << " steps match the online HBF_ACTION bit-for-bit (float32)\n";
@@ -394,7 +415,25 @@ int ReplayLcmLog(const OfflineReplayOptions& o, std::ostream& out,
       return 1;
     }
   }
-  return 0;
+  return auth.refused() > 0 ? kExitEventsRefused : 0;
+}
+
+void PrintLogAuth(const LogAuth& auth, std::ostream& err) {
+  const std::string text = DescribeLogAuth(auth);
+  if (text.empty()) return;
+  if (auth.key != nullptr) {
+    err << "hbf-arbiter-offline: " << text;
+    if (auth.refused() > 0) {
+      err << " (refused events are left out, as the run's processes leave "
+             "them out; exit code "
+          << kExitEventsRefused << ")";
+    }
+    err << "\n";
+  } else {
+    err << "hbf-arbiter-offline: note: " << text
+        << ": forged or replayed messages in the log would be read as the "
+           "run's; give the run's key (--key-file FILE) to verify them\n";
+  }
 }
 
 }  // namespace hbf

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "arbiter/strategy_config.h"
+#include "common/key_file.h"
 
 namespace hbf {
 
@@ -25,7 +26,14 @@ struct OfflineReplayOptions {
   std::optional<int64_t> run_id;               // log mode: the run to replay
   bool compare = false;          // log mode: check against HBF_ACTION
   bool online_presence = false;  // log mode: drop what the arbiter missed
+  /// Log mode: the run key; every event must authenticate with it
+  /// (LogAuth, arbiter/lcm_log_events.h), the others are left out.
+  std::optional<RunKey> key;
 };
+
+/// ReplayLcmLog()'s return value when it replayed the log but left out
+/// events that did not authenticate with the key.
+inline constexpr int kExitEventsRefused = 3;
 
 /// The strategy of a replay. Precedence, lowest first: `logged` (log mode:
 /// the announced run's configuration, every arbiter.* key; null in CSV
@@ -54,9 +62,22 @@ int ReplayProposalCsv(const OfflineReplayOptions& options, std::ostream& out,
 /// admitted per step through ProposalSlots, the online arbiter's rules,
 /// plus the offline ones (docs/strategies.md, "Offline mode"). Writes the
 /// decisions, actions as float32; with `options.compare` checks each
-/// against the logged HBF_ACTION bit for bit. Returns 0, or 1 when
-/// `compare` found a differing step; throws on bad input.
+/// against the logged HBF_ACTION bit for bit. With `options.key`, only the
+/// events that authenticate are read (as LcmBus reads received messages),
+/// and the summary counts the refused ones; without a key, a log whose
+/// events carry trailers is read as it is and the summary says that
+/// nothing was verified. Returns 0; 1 when `compare` found a differing
+/// step; else kExitEventsRefused when the key refused events. Throws on bad
+/// input, and when not one event verifies with the key.
 int ReplayLcmLog(const OfflineReplayOptions& options, std::ostream& out,
                  std::ostream& err);
+
+struct LogAuth;
+
+/// Writes what `auth` found to `err` (DescribeLogAuth()): with a key the
+/// authentication counts, without one a note when events carried trailers
+/// that were not verified; nothing for a log without trailers read without
+/// a key.
+void PrintLogAuth(const LogAuth& auth, std::ostream& err);
 
 }  // namespace hbf

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/message_auth.h"
 #include "hbf/proposal_t.hpp"
 
 namespace hbf {
@@ -36,6 +37,164 @@ void WriteThreeEvents(const std::string& path) {
     e.datalen = static_cast<int32_t>(buf.size());
     e.data = buf.data();
     ASSERT_EQ(log.writeEvent(&e), 0);
+  }
+}
+
+// An event of `channel` with `bytes` as its payload, to `log`.
+void WriteEvent(lcm::LogFile* log, const std::string& channel,
+                std::vector<uint8_t> bytes) {
+  lcm::LogEvent e;
+  e.timestamp = 100;
+  e.channel = channel;
+  e.datalen = static_cast<int32_t>(bytes.size());
+  e.data = bytes.data();
+  ASSERT_EQ(log->writeEvent(&e), 0);
+}
+
+std::vector<uint8_t> Proposal(int64_t step) {
+  proposal_t p{};
+  p.run_id = 5;
+  p.step = step;
+  p.member = 1;
+  p.action_dim = 1;
+  p.action = {0.25f};
+  std::vector<uint8_t> buf(p.getEncodedSize());
+  p.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+
+RunKey Key(uint8_t first) {
+  RunKey key{};
+  for (size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<uint8_t>(first + i);
+  }
+  return key;
+}
+
+// An authenticated log as hbf-logger records one without the key: events
+// with their trailers (steps 1-4 signed by one sender), LCM's unsigned self
+// test, and then what the run's processes refused: step 3 again (a
+// replay), step 5 with one byte changed, step 6 without a trailer and step
+// 7 signed with another key.
+void WriteSignedLog(const std::string& path) {
+  lcm::LogFile log(path, "w");
+  ASSERT_TRUE(log.good());
+  MessageSigner signer(Key(1), 77);
+  MessageSigner stranger(Key(100), 78);
+  WriteEvent(&log, kLcmSelfTestChannel, {'l', 'c', 'm'});
+  std::vector<uint8_t> third;
+  for (int64_t step = 1; step <= 5; ++step) {
+    std::vector<uint8_t> bytes = Proposal(step);
+    signer.Sign("HBF_PROPOSAL_01", &bytes);
+    if (step == 3) third = bytes;
+    if (step == 5) bytes[20] ^= 1;
+    WriteEvent(&log, "HBF_PROPOSAL_01", bytes);
+  }
+  WriteEvent(&log, "HBF_PROPOSAL_01", third);
+  WriteEvent(&log, "HBF_PROPOSAL_01", Proposal(6));
+  std::vector<uint8_t> seventh = Proposal(7);
+  stranger.Sign("HBF_PROPOSAL_01", &seventh);
+  WriteEvent(&log, "HBF_PROPOSAL_01", seventh);
+}
+
+TEST(LcmLogEventsTest, WithAKeyOnlyAuthenticEventsAreVisitedWithoutTrailers) {
+  const std::string path = TempPath("signed.lcmlog");
+  WriteSignedLog(path);
+  const RunKey key = Key(1);
+  LogAuth auth;
+  auth.key = &key;
+  std::vector<int64_t> steps;
+  for (int pass = 0; pass < 2; ++pass) {  // every pass finds the same
+    steps.clear();
+    const LogExtent extent = ForEachLogEvent(
+        path,
+        [&](const lcm::LogEvent& e) {
+          EXPECT_EQ(e.datalen, static_cast<int32_t>(Proposal(1).size()));
+          proposal_t p{};
+          DecodeLogEvent(path, e, &p);
+          steps.push_back(p.step);
+          return true;
+        },
+        &auth);
+    EXPECT_EQ(extent.events, 9);
+    EXPECT_EQ(steps, (std::vector<int64_t>{1, 2, 3, 4}));
+    EXPECT_EQ(auth.verified, 4);
+    EXPECT_EQ(auth.replayed, 1);
+    EXPECT_EQ(auth.bad_mac, 2);  // step 5 changed, step 7 another key's
+    EXPECT_EQ(auth.no_trailer, 1);
+    EXPECT_EQ(auth.self_test, 1);
+    EXPECT_EQ(auth.refused(), 4);
+  }
+  const std::string text = DescribeLogAuth(auth);
+  EXPECT_NE(text.find("authentication: 4 events verified, 4 refused (1 "
+                      "without a trailer, 2 with a MAC that is not the "
+                      "key's, 1 replayed), 1 LCM self-test event skipped; "
+                      "first refused: event 5 on HBF_PROPOSAL_01"),
+            std::string::npos)
+      << text;
+  EXPECT_NO_THROW(RequireSomeVerified(path, auth));
+}
+
+TEST(LcmLogEventsTest, WithoutAKeyEveryEventIsVisitedAndTrailersCounted) {
+  const std::string path = TempPath("signed_nokey.lcmlog");
+  WriteSignedLog(path);
+  LogAuth auth;
+  int visited = 0;
+  ForEachLogEvent(
+      path,
+      [&](const lcm::LogEvent& e) {
+        if (IsProposalChannel(e.channel)) {
+          proposal_t p{};
+          DecodeLogEvent(path, e, &p);  // the decoder ignores a trailer
+        }
+        ++visited;
+        return true;
+      },
+      &auth);
+  EXPECT_EQ(visited, 9);
+  EXPECT_EQ(auth.unverified, 7);
+  EXPECT_EQ(auth.verified, 0);
+  EXPECT_EQ(DescribeLogAuth(auth),
+            "7 events carry an authentication trailer; none was verified (no "
+            "key given)");
+  // A log without trailers read without a key: nothing to say.
+  const std::string plain = TempPath("plain.lcmlog");
+  WriteThreeEvents(plain);
+  ForEachLogEvent(
+      plain, [](const lcm::LogEvent&) { return true; }, &auth);
+  EXPECT_EQ(DescribeLogAuth(auth), "");
+}
+
+TEST(LcmLogEventsTest, NotOneVerifiedEventIsAnErrorNamingTheCause) {
+  const std::string signed_log = TempPath("signed_wrongkey.lcmlog");
+  WriteSignedLog(signed_log);
+  const std::string plain = TempPath("plain_key.lcmlog");
+  WriteThreeEvents(plain);
+  const RunKey wrong = Key(50);
+  for (const auto& [path, cause] :
+       {std::pair<std::string, std::string>{signed_log, "another key"},
+        {plain, "recorded in a run without a key"}}) {
+    LogAuth auth;
+    auth.key = &wrong;
+    int visited = 0;
+    ForEachLogEvent(
+        path,
+        [&](const lcm::LogEvent&) {
+          ++visited;
+          return true;
+        },
+        &auth);
+    EXPECT_EQ(visited, 0);
+    try {
+      RequireSomeVerified(path, auth);
+      FAIL() << "no error for " << path;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path + ": not one event verifies with the key"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find(cause), std::string::npos) << what;
+    }
   }
 }
 
