@@ -11,10 +11,11 @@ add_dependencies(bad_input_test ${HBF_PROCESS_TARGETS})
 hbf_test(learning_test LIBS hbf_bus NETNS TIMEOUT 900
          LABELS "integration;learning")
 add_dependencies(learning_test ${HBF_PROCESS_TARGETS})
-# A logged run with non-preset arbiter keys, re-arbitrated from its log.
-hbf_test(offline_replay_run_test LIBS hbf_bus NETNS TIMEOUT 120
+# A logged run with non-preset arbiter keys, re-arbitrated from its log;
+# an authenticated run's log verified with its key.
+hbf_test(offline_replay_run_test LIBS hbf_bus NETNS TIMEOUT 180
          LABELS integration)
-add_dependencies(offline_replay_run_test ${HBF_PROCESS_TARGETS})
+add_dependencies(offline_replay_run_test ${HBF_PROCESS_TARGETS} hbf-keygen)
 # Real-time runs. Their control threads run at SCHED_FIFO, so they share the
 # machine with other tests; the learning test needs its spare CPU (SERIAL).
 hbf_test(realtime_run_test LIBS hbf_bus NETNS TIMEOUT 300

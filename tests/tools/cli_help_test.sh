@@ -12,15 +12,20 @@
 #     bad argument is an error naming it, exit 2;
 #   * hbf-keygen: --help prints the usage; it writes a 32-byte key of mode
 #     0600, refuses to overwrite it (exit 2) unless --force, and a reader
-#     (hbf-top --key-file) refuses a group-readable key naming chmod 600.
+#     (hbf-top --key-file, spy.sh --key-file) refuses a group-readable key
+#     naming chmod 600;
+#   * replay.sh --key-file refuses (exit 2, before it publishes anything) a
+#     log whose events do not verify with the key (an unsigned log), naming
+#     why (hbf-arbiter-offline --key-file checks it).
 #
-#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN
+#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE
 set -u
-src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN}
+src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE}
 bench_decide=${2:?}
 bench_member_updates=${3:?}
 hbf_top=${4:?}
 hbf_keygen=${5:?}
+hbf_arbiter_offline=${6:?}
 failures=0
 out=$(mktemp) err=$(mktemp)
 trap 'rm -f "$out" "$err"' EXIT
@@ -59,8 +64,8 @@ missing_value() {
   grep -qF -- "$option needs a value" "$err" ||
     fail "$script ... $option: stderr does not say '$option needs a value': $(head -c 200 "$err")"
 }
-for o in --speed --lcm-url --channels; do missing_value replay.sh "$o" some_run; done
-for o in --lcm-url -l --build-dir; do missing_value spy.sh "$o"; done
+for o in --speed --lcm-url --channels --key-file --build-dir; do missing_value replay.sh "$o" some_run; done
+for o in --lcm-url -l --build-dir --key-file; do missing_value spy.sh "$o"; done
 missing_value setup.sh --build-dir
 for o in --port --ttl --members --key-file --build-dir --run.steps; do missing_value run_local.sh "$o"; done
 for o in --members --lcm-url --run-id --key-file --out --build-dir; do missing_value run_members.sh "$o"; done
@@ -108,8 +113,16 @@ run 2 "$hbf_keygen" "$keydir/run.key" && { grep -q "refusing to overwrite" "$err
 cmp -s "$keydir/run.key" "$keydir/old.key" || fail "hbf-keygen changed a key it refused to overwrite"
 run 0 "$hbf_keygen" --force "$keydir/run.key"
 cmp -s "$keydir/run.key" "$keydir/old.key" && fail "hbf-keygen --force wrote the same key"
+# replay.sh --key-file with an unsigned log (a real run's, the lcm_log fuzz
+# seed): refused before anything is published.
+offline_build=$(cd "$(dirname "$hbf_arbiter_offline")/.." && pwd)
+run 2 bash "$src/launch_scripts/replay.sh" "$src/tests/fuzz/corpus/lcm_log/run_two_members" \
+  --key-file "$keydir/run.key" --build-dir "$offline_build" --lcm-url memq:// &&
+  { grep -qF "refusing to replay" "$err" && grep -qF "recorded in a run without a key" "$err" ||
+    fail "replay.sh --key-file with an unsigned log: no refusal naming why: $(head -c 300 "$err")"; }
 chmod 640 "$keydir/run.key"
 run 2 "$hbf_top" --key-file "$keydir/run.key" && { grep -qF "chmod 600" "$err" || fail "hbf-top with a group-readable key: the error does not say chmod 600"; }
+run 2 bash "$src/launch_scripts/spy.sh" --key-file "$keydir/run.key" && { grep -qF "chmod 600" "$err" || fail "spy.sh with a group-readable key: the error does not say chmod 600"; }
 rm -rf "$keydir"
 hbf_plot=$src/python/hbf-plot
 if run 0 "$hbf_plot" --help; then
