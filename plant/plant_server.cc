@@ -345,16 +345,21 @@ int PlantServer::Impl::Run() {
       now = MonotonicMicros();
     }
     if (ended_) {
+      const BusCounters& bus = bus_->counters();
       std::fprintf(stderr,
                    "%s run %lld ended: %lld states sent, %lld commands "
                    "refused; real time: %lld held ticks, %lld late acts, "
-                   "%lld skipped ticks\n",
+                   "%lld skipped ticks; bus: %lld undecodable, %lld "
+                   "foreign-run, %lld unauthenticated\n",
                    options_.log_prefix.c_str(), static_cast<long long>(run_id_),
                    static_cast<long long>(state_seq_ + 1),
                    static_cast<long long>(refused_),
                    static_cast<long long>(held_ticks_),
                    static_cast<long long>(late_acts_),
-                   static_cast<long long>(skipped_ticks_));
+                   static_cast<long long>(skipped_ticks_),
+                   static_cast<long long>(bus.decode_errors.load()),
+                   static_cast<long long>(bus.foreign_run.load()),
+                   static_cast<long long>(bus.unauthenticated.load()));
       if (options_.serve_one_run) break;
       ended_ = false;
       run_id_ = 0;

@@ -8,8 +8,8 @@ target_link_libraries(hbf-test-lcm-probe PRIVATE hbf_bus)
 add_executable(hbf-test-reorder-relay reorder_relay.cc)
 target_link_libraries(hbf-test-reorder-relay PRIVATE hbf_bus)
 set(HBF_RELIABILITY_DEPS hbf-sim hbf-arbiter hbf-learner hbf-arbiter-offline
-    hbf-openloop hbf-train-single hbf-logger hbf-checkpoint hbf-test-lcm-probe
-    hbf-test-reorder-relay)
+    hbf-openloop hbf-train-single hbf-logger hbf-checkpoint hbf-keygen
+    hbf-plant hbf-test-lcm-probe hbf-test-reorder-relay)
 
 foreach(test multi_host_test learner_fault_test peer_loss_test
              packet_loss_test foreign_traffic_test bad_input_more_test

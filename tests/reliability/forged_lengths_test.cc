@@ -7,13 +7,17 @@
 // as undecodable, the other run's as foreign (dropped before decoding;
 // run_announce_t is not run-filtered, so those are undecodable too). No
 // process's peak resident memory grows by 1 MB, and the run's actions equal
-// those of an undisturbed twin run.
+// those of an undisturbed twin run. The plant protocol's types (run.env =
+// external, the only runs whose processes subscribe to them) the same way,
+// to hbf-sim and hbf-plant of a run with the pendulum as a plant process.
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -31,6 +35,8 @@ constexpr int kPort = 7856;
 constexpr int64_t kRunId = 856;
 constexpr int64_t kOtherRunId = 857;
 constexpr int kMembers = 4;
+constexpr int kPlantPort = 7858;
+constexpr int64_t kPlantRunId = 858;
 
 // The forged copies of type `Msg` of run `run_id`: every forged length of
 // every length field, and the message cut one byte short.
@@ -156,7 +162,12 @@ TEST(ForgedLengthsTest, EveryForgedLengthToEveryProcessIsCountedAndHarmless) {
   Send<ready_t>(&raw, kReadyChannel, &rng, everyone, {}, &expected);
   Send<episode_result_t>(&raw, kEpisodeChannel, &rng, {"arbiter"}, {},
                          &expected);
-  Send<run_end_t>(&raw, kRunEndChannel, &rng, learners_arbiter, {}, &expected);
+  // The learners and the arbiter (started with --run-id) hear HBF_RUN_END
+  // twice: their run's subscription (run-filtered) and RunWatcher's (not
+  // run-filtered: a run may end before it was announced), and each
+  // subscription counts what it cannot decode.
+  Send<run_end_t>(&raw, kRunEndChannel, &rng, learners_arbiter,
+                  learners_arbiter, &expected);
   Send<checkpoint_request_t>(&raw, kCheckpointChannel, &rng, learners, {},
                              &expected);
   // HBF_RUN is not run-filtered: another run's forged announcements are
@@ -201,6 +212,105 @@ TEST(ForgedLengthsTest, EveryForgedLengthToEveryProcessIsCountedAndHarmless) {
       expected["arbiter"].undecodable, expected["arbiter"].foreign,
       expected["learner0"].undecodable, expected["learner0"].foreign,
       expected["learner1"].undecodable, expected["learner1"].foreign);
+  EXPECT_EQ(ReadText(t + "/actions.csv"), ReadText(r + "/actions.csv"));
+  EXPECT_FALSE(ReadText(t + "/actions.csv").empty());
+}
+
+// The plant protocol: plant_spec_t (not run-filtered: a plant's spec
+// carries run id 0 until it is commanded, so another run's forgeries are
+// undecodable too) and plant_state_t reach hbf-sim, plant_command_t (not
+// run-filtered either) hbf-plant. The run's actions equal those of an
+// undisturbed twin with its plant.
+TEST(ForgedLengthsTest, EveryForgedPlantMessageIsCountedAndHarmless) {
+  const std::string dir = FreshDir("forged_plant");
+  const std::string common = " --run.seed 12 --plant pendulum";
+  Background reference(LaunchLocal() + SmallRun(2, 1200, 7857, 857) + common +
+                           " --run.out " + dir + "/reference",
+                       dir + "/reference.txt");
+  // The port and run id are kPlantPort and kPlantRunId.
+  Background target(LaunchLocal() + SmallRun(2, 1200, 7858, 858) + common +
+                        " --run.out " + dir + "/target",
+                    dir + "/target.txt");
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(kPlantPort) + "?ttl=0";
+  LcmBus bus(url);
+  std::atomic<int64_t> current{-1};
+  bus.Subscribe<step_t>(kStepChannel,
+                        [&](const step_t& msg, const std::string&) {
+                          if (msg.step > current) current = msg.step;
+                        });
+  while (current < 400 && target.Running()) bus.HandleTimeout(50);
+  ASSERT_GE(current, 400) << target.Output();
+
+  const std::string port = std::to_string(kPlantPort);
+  std::map<std::string, pid_t> pids;
+  for (const auto& [role, binary] :
+       {std::pair<std::string, std::string>{"sim", "hbf-sim"},
+        {"plant", "hbf-plant"}}) {
+    const auto found = FindProcesses({binary, port});
+    ASSERT_EQ(found.size(), 1u) << role;
+    pids[role] = found[0];
+  }
+  std::map<std::string, long> peak_before;
+  for (const auto& [role, pid] : pids) peak_before[role] = PeakResidentKb(pid);
+
+  lcm::LCM raw(url);
+  Rng rng(18);
+  std::map<std::string, Expected> expected;
+  // Send() counts the run's own forgeries as undecodable and another run's
+  // as foreign for the run-filtered subscribers: the ids of this run.
+  auto send_plant = [&](auto* type, const std::string& channel,
+                        const std::vector<std::string>& filtered,
+                        const std::vector<std::string>& unfiltered) {
+    using Msg = std::remove_pointer_t<decltype(type)>;
+    for (const int64_t run : {kPlantRunId, kOtherRunId}) {
+      const auto forged = Forgeries<Msg>(run, &rng);
+      for (const auto& bytes : forged) {
+        ASSERT_FALSE(bytes.empty());
+        ASSERT_EQ(raw.publish(channel, bytes.data(),
+                              static_cast<unsigned>(bytes.size())),
+                  0);
+        usleep(2000);
+      }
+      const long n = static_cast<long>(forged.size());
+      for (const std::string& p : filtered) {
+        (run == kPlantRunId ? expected[p].undecodable : expected[p].foreign) +=
+            n;
+      }
+      for (const std::string& p : unfiltered) expected[p].undecodable += n;
+    }
+  };
+  send_plant(static_cast<plant_spec_t*>(nullptr), kPlantSpecChannel, {},
+             {"sim"});
+  send_plant(static_cast<plant_state_t*>(nullptr), kPlantStateChannel, {"sim"},
+             {});
+  send_plant(static_cast<plant_command_t*>(nullptr), kPlantCommandChannel, {},
+             {"plant"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  for (const auto& [role, pid] : pids) {
+    const long growth = PeakResidentKb(pid) - peak_before[role];
+    std::printf("%s: peak resident %ld kB, +%ld kB after the forgeries\n",
+                role.c_str(), peak_before[role], growth);
+    EXPECT_GE(peak_before[role], 0) << role;
+    EXPECT_LT(growth, 1024) << role;
+  }
+
+  ASSERT_EQ(target.Wait(180), 0) << target.Output();
+  ASSERT_EQ(reference.Wait(60), 0) << reference.Output();
+  const std::string t = dir + "/target", r = dir + "/reference";
+  EXPECT_EQ(ReadText(t + "/status"), "completed\n");
+  const std::string summary = ReadText(t + "/summary.txt");
+  EXPECT_EQ(NumberAfter(summary, "bus: "), expected["sim"].undecodable)
+      << summary;
+  EXPECT_EQ(NumberAfter(summary, "undecodable, "), expected["sim"].foreign)
+      << summary;
+  const std::string plant = ReadText(t + "/logs/plant.log");
+  EXPECT_EQ(NumberAfter(plant, "bus: "), expected["plant"].undecodable)
+      << plant;
+  EXPECT_EQ(NumberAfter(plant, "undecodable, "), 0) << plant;
+  std::printf("expected undecodable/foreign: sim %ld/%ld, plant %ld/0\n",
+              expected["sim"].undecodable, expected["sim"].foreign,
+              expected["plant"].undecodable);
   EXPECT_EQ(ReadText(t + "/actions.csv"), ReadText(r + "/actions.csv"));
   EXPECT_FALSE(ReadText(t + "/actions.csv").empty());
 }
