@@ -13,6 +13,12 @@ import sys
 
 _ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
+# The authentication trailer of a message of an authenticated run
+# (docs/protocol.md, "Authentication trailer"): 36 bytes after the message,
+# starting with this magic. Read past, never verified here.
+AUTH_TRAILER_BYTES = 36
+AUTH_MAGIC = b"HBA1"
+
 
 class MessageTypes:
     """The generated classes of one build folder, by fingerprint."""
@@ -47,7 +53,9 @@ class MessageTypes:
         """Decodes one message payload. Returns None for an unknown
         fingerprint; raises ValueError naming the type when the payload of a
         known type does not decode whole (cut short, bad lengths, bytes
-        left over)."""
+        left over). A message followed by an authentication trailer (a log
+        of an authenticated run) decodes; the trailer is not verified
+        (hbf-arbiter-offline --key-file verifies a log)."""
         cls = self.for_data(data)
         if cls is None:
             return None
@@ -57,6 +65,10 @@ class MessageTypes:
         except (struct.error, ValueError, MemoryError, OverflowError) as e:
             raise ValueError("cannot decode %d bytes as %s: %s"
                              % (len(data), cls.__name__, e)) from None
+        end = buf.tell()
+        if (len(data) - end == AUTH_TRAILER_BYTES
+                and bytes(data[end:end + 4]) == AUTH_MAGIC):
+            return message
         if buf.tell() != len(data):
             raise ValueError("%s takes %d of %d bytes: %d bytes left over"
                              % (cls.__name__, buf.tell(), len(data),

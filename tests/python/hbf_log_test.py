@@ -3,6 +3,7 @@ hbf-arbiter-offline counts with LCM's own reader, the field values the run's
 files hold, and clear errors for truncated and garbage logs."""
 
 import csv
+import hashlib
 import os
 import re
 import shutil
@@ -11,6 +12,7 @@ import subprocess
 import sys
 import tempfile
 import unittest
+import zlib
 
 from real_run import BUILD, ROOT, make_run
 
@@ -163,6 +165,50 @@ class HbfLogTest(unittest.TestCase):
         message = str(caught.exception)
         self.assertIn("offset 0", message)
         self.assertIn("final_action_t", message)
+
+    def test_an_authenticated_log_reads_and_verifies_offline(self):
+        # The run's log as an authenticated run's logger records it: every
+        # hbf message followed by its 36-byte trailer, here signed in Python
+        # (keyed BLAKE2b, as libsodium's crypto_generichash) with a key of
+        # our own, one sender per channel.
+        key = bytes(range(7, 39))
+        key_file = os.path.join(self.tmp, "run.key")
+        with open(key_file, "wb") as f:
+            f.write(key)
+        os.chmod(key_file, 0o600)
+        signed = os.path.join(self.tmp, "signed.lcmlog")
+        sequences = {}
+        hbf_events = 0
+        with open(signed, "wb") as out:
+            for raw in hbf_log.read_raw(self.log):
+                data = bytes(raw.data)
+                channel = raw.channel.encode()
+                if raw.channel.startswith("HBF_"):
+                    sender = zlib.crc32(channel) | 1
+                    sequences[sender] = sequences.get(sender, 0) + 1
+                    head = data + b"HBA1" + \
+                        struct.pack(">QQ", sender, sequences[sender])
+                    mac = hashlib.blake2b(
+                        struct.pack(">I", len(channel)) + channel + head,
+                        key=key, digest_size=16).digest()
+                    data = head + mac
+                    hbf_events += 1
+                out.write(struct.pack(">Iqqii", 0xEDA1DA01, raw.event_number,
+                                      raw.timestamp_us, len(channel),
+                                      len(data)) + channel + data)
+        signed_events = list(hbf_log.read(signed))
+        self.assertEqual(len(signed_events), len(self.events))
+        for plain, authenticated in zip(self.events, signed_events):
+            self.assertEqual(authenticated.channel, plain.channel)
+            if plain.message is not None:
+                self.assertEqual(authenticated.message.encode(),
+                                 plain.message.encode())
+        # hbf-arbiter-offline verifies every trailer signed here (the MAC
+        # is libsodium's) and skips LCM's unsigned self test.
+        done = offline("--input", signed, "--compare", "--key-file", key_file)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("authentication: %d events verified, 0 refused"
+                      % hbf_events, done.stderr)
 
     def test_the_example_loads_the_run_into_numpy_arrays(self):
         done = subprocess.run(
