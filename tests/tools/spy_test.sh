@@ -4,10 +4,12 @@
 # running without a Java exception while the run's traffic flows. A
 # screenshot is left in the build folder (spy_test.png) for humans.
 # Then an authenticated run (a run key: every message carries a 36-byte
-# trailer after it) under the same spy: it must raise no exception either,
-# and SpyDecode (tests/tools/spy_decode/, lcm-spy's way of decoding: the
-# fingerprint picks the generated Java class) must decode every message of
-# every channel, each leaving exactly its trailer.
+# trailer after it) with the pendulum as a plant process (hbf-plant, so that
+# the plant protocol's channels carry traffic too) under the same spy: it
+# must raise no exception either, and SpyDecode (tests/tools/spy_decode/,
+# lcm-spy's way of decoding: the fingerprint picks the generated Java class)
+# must decode every message of every channel, each leaving exactly its
+# trailer.
 #   tests/tools/spy_test.sh SOURCE_DIR BUILD_DIR   (inside a private netns)
 set -uo pipefail
 src=$1; build=$2
@@ -40,7 +42,7 @@ decode=\$!
 for i in \$(seq 1 100); do grep -q listening "$work/decode.log" && break; sleep 0.2; done
 ( sleep 3; "$build/common/hbf-checkpoint" --key-file "$work/run.key" --lcm-url "$url" --run-id 791 ) > "$work/checkpoint.log" 2>&1 &
 HBF_BUILD_DIR="$build" "$src/launch_scripts/run_local.sh" "$src/configs/pendulum/pendulum.ini" \
-  --port $port --key-file "$work/run.key" --run.run_id 791 --run.members 2 --run.steps 400 \
+  --port $port --key-file "$work/run.key" --plant pendulum --run.run_id 791 --run.members 2 --run.steps 400 \
   --ddpg.layer1 16 --ddpg.layer2 16 --run.out "$work/keyed" > "$work/keyed.log" 2>&1
 echo "keyed run exit \$?" >> "$work/keyed.log"
 wait \$decode
@@ -69,7 +71,7 @@ fi
 channels=0
 for channel in HBF_RUN HBF_READY HBF_STEP HBF_PROPOSAL_00 HBF_PROPOSAL_01 HBF_ACTION \
     HBF_EPISODE HBF_RUN_END HBF_LEARNER_STATUS_00 HBF_LEARNER_STATUS_01 \
-    HBF_ARBITER_STATUS HBF_CHECKPOINT; do
+    HBF_ARBITER_STATUS HBF_CHECKPOINT HBF_PLANT_SPEC HBF_PLANT_COMMAND HBF_PLANT_STATE; do
   if grep -qE "^channel $channel decoded [1-9][0-9]* failed 0 trailing 36\$" "$work/decode.log"; then
     channels=$((channels + 1))
   else
