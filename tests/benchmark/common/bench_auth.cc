@@ -25,11 +25,20 @@ struct Size {
 
 // docs/protocol.md, "Message sizes" (encoded, fingerprint included).
 constexpr Size kSizes[] = {
-    {"proposal_t pendulum", 49},      {"episode_result_t", 62},
-    {"proposal_t half_cheetah", 69},  {"learner_status_t", 101},
-    {"step_t pendulum", 109},         {"arbiter_status_t", 213},
-    {"final_action_t pendulum", 226}, {"final_action_t half_cheetah", 246},
-    {"step_t half_cheetah", 369},     {"run_announce_t (~3 KB config)", 3000},
+    {"proposal_t pendulum", 49},
+    {"episode_result_t", 62},
+    {"proposal_t half_cheetah", 69},
+    {"plant_command_t pendulum", 88},
+    {"learner_status_t", 101},
+    {"step_t pendulum", 109},
+    {"plant_command_t half_cheetah", 132},
+    {"plant_state_t pendulum", 149},
+    {"arbiter_status_t", 213},
+    {"final_action_t pendulum", 226},
+    {"final_action_t half_cheetah", 246},
+    {"step_t half_cheetah", 369},
+    {"plant_state_t half_cheetah", 433},
+    {"run_announce_t (~3 KB config)", 3000},
     {"step_t at the limits", 4417},
 };
 

@@ -15,12 +15,17 @@
 #
 #   tests/benchmark/whole/bench_ensemble.sh [--steps N] [--config FILE]
 #                                           [--build-dir DIR] [--overhead-only]
-#   --overhead-only  stage 1 only
+#                                           [--auth-repeats R]
+#   --overhead-only   stage 1 only
+#   --auth-repeats R  stage 1's runs with the filter on: R without and R
+#                     with a run key, alternating (default 1), and the mean
+#                     of each
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
 build="${HBF_BUILD_DIR:-$root/build}"
 steps=1500
 overhead_only=()
+auth_repeats=1
 config="$root/configs/pendulum/good.ini"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -28,12 +33,16 @@ while [ $# -gt 0 ]; do
     --config) config=$2; shift ;;
     --build-dir) build=$2; shift ;;
     --overhead-only) overhead_only=(--overhead-only) ;;
+    --auth-repeats)
+      [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "bench_ensemble.sh: --auth-repeats needs a positive whole number" >&2; exit 2; }
+      auth_repeats=$2; shift ;;
     *) echo "bench_ensemble.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
 done
 if [ -z "${HBF_IN_NETNS:-}" ]; then
-  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --config "$config" --build-dir "$build" "${overhead_only[@]}"
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --config "$config" --build-dir "$build" \
+    --auth-repeats "$auth_repeats" "${overhead_only[@]}"
 fi
 export HBF_BUILD_DIR=$build
 out=$(mktemp -d)
@@ -54,20 +63,33 @@ off_args=()
 for m in $(seq 0 $((n - 1))); do off_args+=(--member.$m.learning false); done
 
 echo "== 1. messaging + arbitration, $n members answering at once (learning off)"
-# Without, then with, the kernel-side channel filter (docs/protocol.md).
-for filter in 0 1; do
-  HBF_KERNEL_FILTER=$filter "$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 \
-    --run.out "$out/overhead$filter" --run.progress false "${off_args[@]}" \
-    > "$out/overhead$filter.log" 2>&1
-  read -r ms count < <(per_step "$out/overhead$filter/episodes.csv" 0)
-  echo "overhead (kernel filter $([ $filter = 1 ] && echo on || echo off)): $ms ms per step over $count steps"
-done
+# Without the kernel-side channel filter (docs/protocol.md), then with it,
+# without and with a run key, alternating --auth-repeats times.
+HBF_KERNEL_FILTER=0 "$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 \
+  --run.out "$out/overhead0" --run.progress false "${off_args[@]}" \
+  > "$out/overhead0.log" 2>&1
+read -r ms count < <(per_step "$out/overhead0/episodes.csv" 0)
+echo "overhead (kernel filter off): $ms ms per step over $count steps"
 "$build/common/hbf-keygen" "$out/run.key" > /dev/null
-"$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 --key-file "$out/run.key" \
-  --run.out "$out/overhead_auth" --run.progress false "${off_args[@]}" \
-  > "$out/overhead_auth.log" 2>&1
-read -r ms count < <(per_step "$out/overhead_auth/episodes.csv" 0)
-echo "overhead (kernel filter on, authenticated): $ms ms per step over $count steps"
+plain_ms=() auth_ms=()
+for r in $(seq 1 "$auth_repeats"); do
+  HBF_KERNEL_FILTER=1 "$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 \
+    --run.out "$out/overhead1_$r" --run.progress false "${off_args[@]}" \
+    > "$out/overhead1_$r.log" 2>&1
+  read -r ms count < <(per_step "$out/overhead1_$r/episodes.csv" 0)
+  plain_ms+=("$ms")
+  echo "overhead (kernel filter on): $ms ms per step over $count steps"
+  HBF_KERNEL_FILTER=1 "$root/launch_scripts/run_local.sh" "$config" --run.steps 2000 --key-file "$out/run.key" \
+    --run.out "$out/overhead_auth_$r" --run.progress false "${off_args[@]}" \
+    > "$out/overhead_auth_$r.log" 2>&1
+  read -r ms count < <(per_step "$out/overhead_auth_$r/episodes.csv" 0)
+  auth_ms+=("$ms")
+  echo "overhead (kernel filter on, authenticated): $ms ms per step over $count steps"
+done
+if [ "$auth_repeats" -gt 1 ]; then
+  mean() { printf '%s\n' "$@" | awk '{ s += $1 } END { printf "%.3f", s / NR }'; }
+  echo "mean over $auth_repeats runs each: $(mean "${plain_ms[@]}") ms without a key, $(mean "${auth_ms[@]}") ms with one"
+fi
 [ "${#overhead_only[@]}" -gt 0 ] && exit 0
 
 echo "== 2. $n training members ($(basename "$config")), after the warm-up"
