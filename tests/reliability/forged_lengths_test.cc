@@ -99,6 +99,29 @@ long PeakResidentKb(pid_t pid) {
   return -1;
 }
 
+// Half a second after the forgeries, no process's peak resident memory
+// grew by a megabyte.
+template <class Pids>
+void ExpectHarmless(const Pids& pids,
+                    std::map<std::string, long>& peak_before) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  for (const auto& [role, pid] : pids) {
+    const long growth = PeakResidentKb(pid) - peak_before[role];
+    std::printf("%s: peak resident %ld kB, +%ld kB after the forgeries\n",
+                role.c_str(), peak_before[role], growth);
+    EXPECT_GE(peak_before[role], 0) << role;
+    EXPECT_LT(growth, 1024) << role;
+  }
+}
+
+// The run in `run` completed, and hbf-sim's summary counted what it heard.
+void ExpectSimCounted(const std::string& run, const Expected& sim) {
+  EXPECT_EQ(ReadText(run + "/status"), "completed\n");
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_EQ(NumberAfter(summary, "bus: "), sim.undecodable) << summary;
+  EXPECT_EQ(NumberAfter(summary, "undecodable, "), sim.foreign) << summary;
+}
+
 TEST(ForgedLengthsTest, EveryForgedLengthToEveryProcessIsCountedAndHarmless) {
   const std::string dir = FreshDir("forged");
   const std::string common = " --run.seed 11 --log";
@@ -174,24 +197,11 @@ TEST(ForgedLengthsTest, EveryForgedLengthToEveryProcessIsCountedAndHarmless) {
   // decoded, so they are undecodable too.
   Send<run_announce_t>(&raw, kRunChannel, &rng, {}, learners_arbiter,
                        &expected);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  for (const auto& [role, pid] : pids) {
-    const long growth = PeakResidentKb(pid) - peak_before[role];
-    std::printf("%s: peak resident %ld kB, +%ld kB after the forgeries\n",
-                role.c_str(), peak_before[role], growth);
-    EXPECT_GE(peak_before[role], 0) << role;
-    EXPECT_LT(growth, 1024) << role;
-  }
-
+  ExpectHarmless(pids, peak_before);
   ASSERT_EQ(target.Wait(180), 0) << target.Output();
   ASSERT_EQ(reference.Wait(60), 0) << reference.Output();
   const std::string t = dir + "/target", r = dir + "/reference";
-  EXPECT_EQ(ReadText(t + "/status"), "completed\n");
-  const std::string summary = ReadText(t + "/summary.txt");
-  EXPECT_EQ(NumberAfter(summary, "bus: "), expected["sim"].undecodable)
-      << summary;
-  EXPECT_EQ(NumberAfter(summary, "undecodable, "), expected["sim"].foreign)
-      << summary;
+  ExpectSimCounted(t, expected["sim"]);
   const std::string arbiter = t + "/arbiter_summary.txt";
   EXPECT_EQ(SummaryValue(arbiter, "bus_undecodable"),
             expected["arbiter"].undecodable);
@@ -286,24 +296,11 @@ TEST(ForgedLengthsTest, EveryForgedPlantMessageIsCountedAndHarmless) {
              {});
   send_plant(static_cast<plant_command_t*>(nullptr), kPlantCommandChannel, {},
              {"plant"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  for (const auto& [role, pid] : pids) {
-    const long growth = PeakResidentKb(pid) - peak_before[role];
-    std::printf("%s: peak resident %ld kB, +%ld kB after the forgeries\n",
-                role.c_str(), peak_before[role], growth);
-    EXPECT_GE(peak_before[role], 0) << role;
-    EXPECT_LT(growth, 1024) << role;
-  }
-
+  ExpectHarmless(pids, peak_before);
   ASSERT_EQ(target.Wait(180), 0) << target.Output();
   ASSERT_EQ(reference.Wait(60), 0) << reference.Output();
   const std::string t = dir + "/target", r = dir + "/reference";
-  EXPECT_EQ(ReadText(t + "/status"), "completed\n");
-  const std::string summary = ReadText(t + "/summary.txt");
-  EXPECT_EQ(NumberAfter(summary, "bus: "), expected["sim"].undecodable)
-      << summary;
-  EXPECT_EQ(NumberAfter(summary, "undecodable, "), expected["sim"].foreign)
-      << summary;
+  ExpectSimCounted(t, expected["sim"]);
   const std::string plant = ReadText(t + "/logs/plant.log");
   EXPECT_EQ(NumberAfter(plant, "bus: "), expected["plant"].undecodable)
       << plant;
