@@ -3,6 +3,7 @@
 // a plant that sends garbage has it counted and refused while the run
 // goes on unchanged; a plant that dies, never answers usably, or never
 // joins ends the run as failed, saying why, with every file written.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,22 +59,27 @@ void ExpectWholeRows(const std::string& path) {
   }
 }
 
-// The run with the pendulum inside hbf-sim, once for every test.
+// Tests that compare with the run whose pendulum is inside hbf-sim. Each
+// test makes that run in a folder of its own, in the test itself: ctest runs
+// the tests of this file in parallel processes, and a failure in
+// SetUpTestSuite would only mark them skipped.
 class PlantRunTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    inside_ = new PlantRun(RunWith("inside", ""));
-    ASSERT_EQ(inside_->exit_code, 0) << inside_->output;
-  }
-  static void TearDownTestSuite() { delete inside_; }
-
-  // The run's decisions and results equal the inside run's.
-  static void ExpectSameAsInside(const PlantRun& run) {
+  // The run's decisions and results equal the inside run's (made at the
+  // first call of the test).
+  void ExpectSameAsInside(const PlantRun& run) {
+    if (!inside_) {
+      const std::string test =
+          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+      inside_ = RunWith("inside_" + test, "");
+    }
+    const PlantRun& inside = *inside_;
+    ASSERT_EQ(inside.exit_code, 0) << inside.output;
     EXPECT_EQ(ReadText(run.dir + "/actions.csv"),
-              ReadText(inside_->dir + "/actions.csv"));
+              ReadText(inside.dir + "/actions.csv"));
     for (const char* file : {"results.csv", "episodes.csv"}) {
       auto a = ReadCsv(run.dir + "/" + file);
-      auto b = ReadCsv(inside_->dir + "/" + file);
+      auto b = ReadCsv(inside.dir + "/" + file);
       ASSERT_EQ(a.size(), b.size()) << file;
       for (size_t r = 0; r < a.size(); ++r) {
         a[r].pop_back();  // wall_s
@@ -83,10 +89,8 @@ class PlantRunTest : public ::testing::Test {
     }
   }
 
-  static PlantRun* inside_;
+  std::optional<PlantRun> inside_;
 };
-
-PlantRun* PlantRunTest::inside_ = nullptr;
 
 TEST_F(PlantRunTest, BuiltInPendulumAsAPlantProcessRunsExactlyAsInside) {
   const PlantRun run = RunWith("hbf_plant", "--plant pendulum");
