@@ -259,7 +259,7 @@ sim_pid=$!
 # Watch the group until the sim ends.
 sim_code=""
 group_failed=0
-arbiter_stopped=0
+peer_stopped=0
 logger_lost=""
 failed_members=()
 stopped_members=()
@@ -309,13 +309,13 @@ while [ -z "$sim_code" ]; do
         # Code 3 is a stop by a signal: whether the run failed or was
         # stopped is then the sim's word (a Ctrl-C reaches the arbiter
         # first as often as not).
-        if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
+        if [ "$code" -eq 3 ]; then peer_stopped=1; else group_failed=1; fi
         stop_sim_after "$(awk -v t="$peer_timeout" 'BEGIN { print int(t) + 10 }')" ;;
       plant)
         # As the arbiter: hbf-sim notices a lost plant within
         # plant.timeout_s and records why; stop it if it does not.
         echo "run_local.sh: plant exited with code $code; hbf-sim ends the run within plant.timeout_s" >&2
-        if [ "$code" -eq 3 ]; then arbiter_stopped=1; else group_failed=1; fi
+        if [ "$code" -eq 3 ]; then peer_stopped=1; else group_failed=1; fi
         stop_sim_after "$(awk -v t="$(value plant timeout_s)" 'BEGIN { print int(t) + 10 }')" ;;
       logger)
         # The run itself is not harmed: it goes on without a log (unless
@@ -394,10 +394,10 @@ if [ -f "$out/summary.txt" ]; then
   fi
 fi
 
-# A member or the arbiter stopped by a signal is a failure unless the whole
+# A member, the arbiter or the plant stopped by a signal is a failure unless the whole
 # run was stopped (the sim ended with code 3).
 if [ "$sim_code" -ne 3 ] && [ "$sim_code" -ne 130 ]; then
-  [ "$arbiter_stopped" -eq 1 ] && group_failed=1
+  [ "$peer_stopped" -eq 1 ] && group_failed=1
   failed_members+=("${stopped_members[@]}")
 fi
 if [ -n "$logger_lost" ] && [ "$strict" -eq 1 ] && [ "$sim_code" -ne 0 ]; then

@@ -7,6 +7,7 @@
 #include "common/channels.h"
 #include "common/clock.h"
 #include "plant/plant_spec.h"
+#include "sim/action_limits.h"
 
 namespace hbf {
 
@@ -16,11 +17,6 @@ constexpr int64_t kServeSliceUs = 20'000;
 // Refusals printed in full; later ones are only counted (the summary has
 // them all).
 constexpr int64_t kRefusalsPrinted = 10;
-
-Eigen::VectorXd ToEigen(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(),
-                                           static_cast<Eigen::Index>(v.size()));
-}
 
 }  // namespace
 
@@ -120,13 +116,8 @@ StepResult ExternalPlant::Step(
   // The action comes rounded to float32 (the wire of step_t and
   // final_action_t): a bound that float32 cannot hold (0.1) may be
   // exceeded by the rounding, which the plant would refuse. Into the bounds
-  // again, in double; a plain loop (GCC 12 warns falsely about Eigen's
-  // vectorised min/max).
-  Eigen::VectorXd sent = action;
-  for (Eigen::Index i = 0; i < sent.size(); ++i) {
-    sent[i] =
-        std::min(std::max(sent[i], spec_.action_min[i]), spec_.action_max[i]);
-  }
+  // again, in double.
+  const Eigen::VectorXd sent = ClampToBounds(spec_, action);
   if (!realtime || next_action_fresh_) {
     Publish(session_.Act(sent, MonotonicMicros()));
   } else {
@@ -145,7 +136,7 @@ StepResult ExternalPlant::Step(
     session_.CountForcedTimeout();
   }
   if (realtime) {
-    result.applied_action = ToEigen(s.applied_action);
+    result.applied_action = FromWire(s.applied_action);
   } else if (sent != action) {
     result.applied_action = sent;
   }
@@ -153,11 +144,11 @@ StepResult ExternalPlant::Step(
 }
 
 Eigen::VectorXd ExternalPlant::State() const {
-  return ToEigen(session_.state().state);
+  return FromWire(session_.state().state);
 }
 
 Eigen::VectorXd ExternalPlant::Observation() const {
-  return ToEigen(session_.state().observation);
+  return FromWire(session_.state().observation);
 }
 
 Eigen::VectorXd ExternalPlant::EncodedObservation() const {

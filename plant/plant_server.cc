@@ -28,10 +28,6 @@ constexpr int64_t kSpecPeriodUs = 1'000'000;
 constexpr int64_t kServeSliceUs = 20'000;
 constexpr int64_t kRefusalsPrinted = 10;
 
-std::vector<double> ToStd(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
 }  // namespace
 
 class PlantServer::Impl {
@@ -285,11 +281,11 @@ void PlantServer::Impl::Publish(const PlantOutput& out, bool has_transition,
   s.timeout = has_transition && out.timeout;
   s.action_held = held;
   s.action_dim = spec_.action_dim;
-  s.applied_action = ToStd(applied);
+  s.applied_action = ToWire(applied);
   s.observation_dim = spec_.observation_dim;
-  s.observation = ToStd(out.observation);
+  s.observation = ToWire(out.observation);
   s.state_dim = spec_.state_dim;
-  s.state = ToStd(out.state);
+  s.state = ToWire(out.state);
   if (s.observation.size() != static_cast<size_t>(s.observation_dim) ||
       s.state.size() != static_cast<size_t>(s.state_dim) ||
       s.applied_action.size() != static_cast<size_t>(s.action_dim)) {

@@ -7,18 +7,14 @@
 
 namespace hbf {
 
-namespace {
-
-std::vector<double> ToStd(const Eigen::VectorXd& v) {
+std::vector<double> ToWire(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-Eigen::VectorXd ToEigen(const std::vector<double>& v) {
+Eigen::VectorXd FromWire(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(),
                                            static_cast<Eigen::Index>(v.size()));
 }
-
-}  // namespace
 
 plant_spec_t ToPlantSpec(const PlantDescription& plant) {
   plant_spec_t spec{};
@@ -27,8 +23,8 @@ plant_spec_t ToPlantSpec(const PlantDescription& plant) {
   spec.control_step_s = plant.control_step_s;
   spec.max_episode_steps = plant.max_episode_steps;
   spec.action_dim = static_cast<int32_t>(plant.action_min.size());
-  spec.action_min = ToStd(plant.action_min);
-  spec.action_max = ToStd(plant.action_max);
+  spec.action_min = ToWire(plant.action_min);
+  spec.action_max = ToWire(plant.action_max);
   spec.action_max.resize(spec.action_min.size(), 0.0);
   spec.state_dim = plant.state_dim;
   spec.encoding = plant.already_encoded ? plant_spec_t::ALREADY_ENCODED
@@ -40,8 +36,8 @@ plant_spec_t ToPlantSpec(const PlantDescription& plant) {
     spec.observation_min.assign(n, 0.0);
     spec.observation_max.assign(n, 1.0);
   } else {
-    spec.observation_min = ToStd(plant.observation_min);
-    spec.observation_max = ToStd(plant.observation_max);
+    spec.observation_min = ToWire(plant.observation_min);
+    spec.observation_max = ToWire(plant.observation_max);
   }
   spec.observation_min.resize(n, 0.0);
   spec.observation_max.resize(n, 0.0);
@@ -60,10 +56,10 @@ EnvSpec PlantEnvSpec(const plant_spec_t& spec) {
     for (bool flag : spec.sin_cos) env.encoded_dim += flag ? 1 : 0;
   }
   env.action_dim = spec.action_dim;
-  env.action_min = ToEigen(spec.action_min);
-  env.action_max = ToEigen(spec.action_max);
-  env.observation_min = ToEigen(spec.observation_min);
-  env.observation_max = ToEigen(spec.observation_max);
+  env.action_min = FromWire(spec.action_min);
+  env.action_max = FromWire(spec.action_max);
+  env.observation_min = FromWire(spec.observation_min);
+  env.observation_max = FromWire(spec.observation_max);
   env.max_episode_steps = spec.max_episode_steps;
   env.control_step_s = spec.control_step_s;
   return env;
@@ -73,7 +69,7 @@ std::optional<ObservationEncoding> PlantObservationEncoding(
     const plant_spec_t& spec) {
   if (spec.encoding != plant_spec_t::ENCODE_RAW) return std::nullopt;
   return ObservationEncoding(
-      ToEigen(spec.observation_min), ToEigen(spec.observation_max),
+      FromWire(spec.observation_min), FromWire(spec.observation_max),
       std::vector<bool>(spec.sin_cos.begin(), spec.sin_cos.end()));
 }
 

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hbf/plant_spec_t.hpp"
 #include "plant/plant.h"
@@ -9,6 +10,10 @@
 #include "sim/observation_encoding.h"
 
 namespace hbf {
+
+/// A vector as a message's double array, and back.
+std::vector<double> ToWire(const Eigen::VectorXd& v);
+Eigen::VectorXd FromWire(const std::vector<double>& v);
 
 /// The spec message of a plant's description (sizes the arrays; checks
 /// nothing: CheckPlantSpec() does).

@@ -212,95 +212,86 @@ plant_command_t PlantSession::Stop(int64_t now_us) {
   return c;
 }
 
-std::string PlantSession::Check(const plant_state_t& s, bool* count_stale,
-                                bool* count_width, bool* count_finite) const {
+PlantSession::Refusal PlantSession::Check(const plant_state_t& s) const {
+  constexpr auto kWidth = &PlantStateCounters::wrong_width;
+  constexpr auto kFinite = &PlantStateCounters::non_finite;
+  constexpr auto kStale = &PlantStateCounters::stale;
+  constexpr auto kMalformed = &PlantStateCounters::malformed;
   if (s.action_dim != spec_.action_dim ||
       s.observation_dim != spec_.observation_dim ||
       s.state_dim != spec_.state_dim) {
-    *count_width = true;
-    return "widths action " + Int(s.action_dim) + ", observation " +
-           Int(s.observation_dim) + ", state " + Int(s.state_dim) +
-           " differ from the spec's (" + Int(spec_.action_dim) + ", " +
-           Int(spec_.observation_dim) + ", " + Int(spec_.state_dim) + ")";
+    return {kWidth, "widths action " + Int(s.action_dim) + ", observation " +
+                        Int(s.observation_dim) + ", state " + Int(s.state_dim) +
+                        " differ from the spec's (" + Int(spec_.action_dim) +
+                        ", " + Int(spec_.observation_dim) + ", " +
+                        Int(spec_.state_dim) + ")"};
   }
   if (!AllFinite(s.observation) || !AllFinite(s.state) ||
       !AllFinite(s.applied_action) || !std::isfinite(s.reward)) {
-    *count_finite = true;
-    return "NaN or infinity in its observation, state, action or reward";
+    return {kFinite,
+            "NaN or infinity in its observation, state, action or reward"};
   }
   if (s.episode_step < 0 || (s.episode_step == 0) == s.has_transition ||
       (s.episode_step == 0 && (s.absorbing || s.timeout))) {
-    return "episode_step " + Int(s.episode_step) +
-           (s.has_transition ? " with" : " without") +
-           " a transition, or a start state that ends the episode";
+    return {kMalformed,
+            "episode_step " + Int(s.episode_step) +
+                (s.has_transition ? " with" : " without") +
+                " a transition, or a start state that ends the episode"};
   }
   if (!awaiting_) {
-    *count_stale = true;
-    return "no state was awaited";
+    return {kStale, "no state was awaited"};
   }
   if (s.episode != episode_ || s.command_seq < reset_seq_) {
-    *count_stale = true;
-    return "for episode " + Int(s.episode) + " / command " +
-           Int(s.command_seq) + ", awaited episode " + Int(episode_) +
-           " from reset " + Int(reset_seq_);
+    return {kStale, "for episode " + Int(s.episode) + " / command " +
+                        Int(s.command_seq) + ", awaited episode " +
+                        Int(episode_) + " from reset " + Int(reset_seq_)};
   }
   if (s.command_seq > command_.seq) {
-    return "answers command " + Int(s.command_seq) +
-           ", which was never sent (last " + Int(command_.seq) + ")";
+    return {kMalformed, "answers command " + Int(s.command_seq) +
+                            ", which was never sent (last " +
+                            Int(command_.seq) + ")"};
   }
   const int expected_step =
       awaited_ == Awaited::kStart ? 0 : state_.episode_step + 1;
   if (!options_.realtime) {
     if (s.command_seq != command_.seq || s.episode_step != expected_step) {
-      *count_stale = true;
-      return "answers command " + Int(s.command_seq) + " at episode_step " +
-             Int(s.episode_step) + ", awaited command " + Int(command_.seq) +
-             " at episode_step " + Int(expected_step);
+      return {kStale, "answers command " + Int(s.command_seq) +
+                          " at episode_step " + Int(s.episode_step) +
+                          ", awaited command " + Int(command_.seq) +
+                          " at episode_step " + Int(expected_step)};
     }
     if (awaited_ == Awaited::kNext) {
       for (int i = 0; i < spec_.action_dim; ++i) {
         if (s.applied_action[static_cast<size_t>(i)] != commanded_[i]) {
-          return "applied action differs from the commanded one";
+          return {kMalformed, "applied action differs from the commanded one"};
         }
       }
     }
-    return "";
+    return {};
   }
   // Real time: the start state answers the reset; then every tick is the
   // next step, whatever act it applied.
   if (awaited_ == Awaited::kStart) {
     if (s.command_seq != reset_seq_ || s.episode_step != 0) {
-      *count_stale = true;
-      return "awaited the start state of reset " + Int(reset_seq_);
+      return {kStale, "awaited the start state of reset " + Int(reset_seq_)};
     }
-    return "";
+    return {};
   }
   if (s.episode_step < expected_step) {
-    *count_stale = true;
-    return "episode_step " + Int(s.episode_step) + " is older than the " +
-           Int(expected_step) + " awaited";
+    return {kStale, "episode_step " + Int(s.episode_step) +
+                        " is older than the " + Int(expected_step) +
+                        " awaited"};
   }
-  return "";
+  return {};
 }
 
 PlantSession::StateVerdict PlantSession::Take(const plant_state_t& s,
                                               int64_t now_us,
                                               std::string* why) {
-  bool stale = false;
-  bool width = false;
-  bool finite = false;
-  const std::string error = Check(s, &stale, &width, &finite);
-  if (!error.empty()) {
-    if (width) {
-      counters_.wrong_width++;
-    } else if (finite) {
-      counters_.non_finite++;
-    } else if (stale) {
-      counters_.stale++;
-    } else {
-      counters_.malformed++;
-    }
-    last_state_error_ = "state " + Int(s.seq) + ": " + error;
+  const Refusal refusal = Check(s);
+  if (refusal.counter != nullptr) {
+    counters_.*refusal.counter += 1;
+    last_state_error_ = "state " + Int(s.seq) + ": " + refusal.why;
     if (why) *why = last_state_error_;
     return StateVerdict::kRejected;
   }

@@ -132,9 +132,14 @@ class PlantSession {
  private:
   enum class Awaited { kNone, kStart, kNext };
   plant_command_t MakeCommand(int8_t kind, int64_t now_us);
-  // Checks `state` against the spec and what is awaited; "" = acceptable.
-  std::string Check(const plant_state_t& state, bool* count_stale,
-                    bool* count_width, bool* count_finite) const;
+  // Why a state is refused: the counter it counts in and the reason; no
+  // counter = acceptable.
+  struct Refusal {
+    int64_t PlantStateCounters::*counter = nullptr;
+    std::string why;
+  };
+  // Checks `state` against the spec and what is awaited.
+  Refusal Check(const plant_state_t& state) const;
   StateVerdict Take(const plant_state_t& state, int64_t now_us,
                     std::string* why);
   void StartAwaiting(Awaited what, int64_t now_us);

@@ -33,4 +33,15 @@ Eigen::VectorXd AppliedAction(const EnvSpec& spec,
   return clipped;
 }
 
+Eigen::VectorXd ClampToBounds(const EnvSpec& spec,
+                              const Eigen::Ref<const Eigen::VectorXd>& action) {
+  // A plain loop: GCC 12 warns falsely about Eigen's vectorised min/max.
+  Eigen::VectorXd clamped = action;
+  for (Eigen::Index i = 0; i < clamped.size(); ++i) {
+    clamped[i] =
+        std::min(std::max(clamped[i], spec.action_min[i]), spec.action_max[i]);
+  }
+  return clamped;
+}
+
 }  // namespace hbf

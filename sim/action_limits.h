@@ -21,4 +21,9 @@ bool ClipsActions(const std::string& env_name);
 Eigen::VectorXd AppliedAction(const EnvSpec& spec,
                               const Eigen::Ref<const Eigen::VectorXd>& action);
 
+/// `action` clamped into the declared bounds of `spec`, dimension by
+/// dimension (no checks).
+Eigen::VectorXd ClampToBounds(const EnvSpec& spec,
+                              const Eigen::Ref<const Eigen::VectorXd>& action);
+
 }  // namespace hbf

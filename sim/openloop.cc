@@ -215,14 +215,8 @@ std::vector<Eigen::VectorXd> ReadActionFile(const std::string& path,
 
 Eigen::VectorXd ClipToBounds(const EnvSpec& spec,
                              const Eigen::Ref<const Eigen::VectorXd>& action) {
-  // AppliedAction checks the width and the values.
-  Eigen::VectorXd clipped = AppliedAction(spec, action);
-  // A plain loop: GCC 12 warns falsely about Eigen's vectorised min/max.
-  for (Eigen::Index i = 0; i < clipped.size(); ++i) {
-    clipped[i] =
-        std::min(std::max(action[i], spec.action_min[i]), spec.action_max[i]);
-  }
-  return clipped;
+  AppliedAction(spec, action);  // checks the width and the values
+  return ClampToBounds(spec, action);
 }
 
 OpenLoopSummary RunOpenLoop(Environment& env, uint64_t seed, bool test,

@@ -254,14 +254,7 @@ void SimProcess::Impl::FailBeforeStart(const std::string& reason) {
                           " failed before it started: " + reason +
                           "\n[sim] files: " + config_.out + "\n");
   // Whoever joined already hears that the run is over.
-  run_end_t msg{};
-  msg.run_id = config_.run_id;
-  msg.status = failed.run_end_status();
-  msg.reason = reason;
-  for (int i = 0; i < 3; ++i) {
-    msg.utime = WallMicros();
-    bus_->Publish(kRunEndChannel, msg);
-  }
+  EndRun(failed);
 }
 
 void SimProcess::Impl::PrepareRunFolder() {

@@ -2,7 +2,6 @@
 // (configs/pendulum/reduced.ini: 8 real learner processes, DC-ED-DC) must
 // swing up: the mean of its last 10 test returns beats -1000 (hanging still
 // scores -4935; the original's best single learners -724 to -768).
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -13,9 +12,8 @@
 namespace hbf {
 namespace {
 
-using testing::Column;
 using testing::FreshDir;
-using testing::ReadCsv;
+using testing::MeanOfLastTestReturns;
 using testing::ReadText;
 using testing::RunCommand;
 
@@ -26,11 +24,7 @@ TEST(LearningTest, ReducedPendulumEnsembleSwingsUp) {
       "--run.seed 1 --run.steps 30000 --run.out " +
       dir + "/run");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const std::vector<double> returns =
-      Column(ReadCsv(dir + "/run/results.csv"), "test_return");
-  ASSERT_GE(returns.size(), 10u);
-  const double mean =
-      std::accumulate(returns.end() - 10, returns.end(), 0.0) / 10;
+  const double mean = MeanOfLastTestReturns(dir + "/run");
   std::printf(
       "reduced pendulum ensemble, 30000 steps: mean of the last 10 "
       "test returns %.1f\n",

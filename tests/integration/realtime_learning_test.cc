@@ -11,7 +11,6 @@
 // does").
 
 #include <cstdio>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -22,9 +21,8 @@
 namespace hbf {
 namespace {
 
-using testing::Column;
 using testing::FreshDir;
-using testing::ReadCsv;
+using testing::MeanOfLastTestReturns;
 using testing::ReadText;
 using testing::RunCommand;
 
@@ -41,11 +39,7 @@ TEST(RealtimeLearningTest, DISABLED_ReducedPendulumEnsembleSwingsUpInRealTime) {
       std::string(HBF_REALTIME_SCALE) + " --run.out " + dir + "/run");
   // 4: completed, but a member was absent for a while (said in the summary).
   ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 4) << run.output;
-  const std::vector<double> returns =
-      Column(ReadCsv(dir + "/run/results.csv"), "test_return");
-  ASSERT_GE(returns.size(), 10u);
-  const double mean =
-      std::accumulate(returns.end() - 10, returns.end(), 0.0) / 10;
+  const double mean = MeanOfLastTestReturns(dir + "/run");
   const std::string summary = ReadText(dir + "/run/summary.txt");
   std::printf(
       "reduced pendulum ensemble in real time (time scale %s), 30000 "

@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -86,6 +87,23 @@ inline std::vector<double> Column(
     if (index < rows[r].size()) out.push_back(std::stod(rows[r][index]));
   }
   return out;
+}
+
+/// The end performance of the run in `run_dir`: the mean of the last `n`
+/// test returns of its results.csv; NaN (and a failure) with fewer.
+inline double MeanOfLastTestReturns(const std::string& run_dir, size_t n = 10) {
+  const std::vector<double> returns =
+      Column(ReadCsv(run_dir + "/results.csv"), "test_return");
+  if (returns.size() < n || n == 0) {
+    ADD_FAILURE() << run_dir << "/results.csv has " << returns.size()
+                  << " test returns, fewer than " << n;
+    return std::nan("");
+  }
+  double sum = 0;
+  for (size_t i = returns.size() - n; i < returns.size(); ++i) {
+    sum += returns[i];
+  }
+  return sum / static_cast<double>(n);
 }
 
 }  // namespace hbf::testing

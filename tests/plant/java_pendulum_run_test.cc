@@ -3,7 +3,6 @@
 // reduced ensemble learns to swing it up in lockstep as it does the
 // built-in pendulum (tests/integration/learning_test.cc), and a short
 // real-time run against it completes with its real-time figures.
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -40,11 +39,7 @@ TEST(JavaPendulumRunTest, TheReducedEnsembleSwingsUpTheJavaPendulum) {
   EXPECT_TRUE(Contains(summary, "[sim] plant pendulum_java: ")) << summary;
   EXPECT_TRUE(Contains(summary, " refused (0 wrong widths")) << summary;
   EXPECT_TRUE(Contains(summary, "0 forced time limits")) << summary;
-  const std::vector<double> returns =
-      Column(ReadCsv(dir + "/run/results.csv"), "test_return");
-  ASSERT_GE(returns.size(), 10u);
-  const double mean =
-      std::accumulate(returns.end() - 10, returns.end(), 0.0) / 10;
+  const double mean = MeanOfLastTestReturns(dir + "/run");
   std::printf(
       "reduced pendulum ensemble against the Java plant, 30000 steps: mean "
       "of the last 10 test returns %.1f, %.0f s\n",
