@@ -43,6 +43,18 @@ double Median(std::vector<double> x) {
 // after the tick.
 std::string Realtime() { return " --run.mode realtime --run.time_scale 3"; }
 
+// The ticks hbf-sim skipped because it came to them more than a period late
+// (run/tick_schedule.h), from the summary's real-time line.
+long SkippedTicks(const std::string& summary) {
+  return NumberAfter(summary, "late final actions, ");
+}
+
+// A sim that waited for a stopped peer would skip every tick of the stop
+// (100 for a second of 10 ms ticks). A sim that does not wait skips none of
+// its own accord, but a loaded 2-core CI runner can starve it for a period
+// now and then: at most this many skipped ticks are the machine's.
+constexpr long kStarvedTicks = 5;
+
 // Every row of actions.csv against ticks.csv (same steps, same sources) and
 // the arbiter's final_actions.csv: a final action is that step's, a held
 // one the previous step's executed action, a safe one zero at an episode's
@@ -218,8 +230,9 @@ TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
   EXPECT_GE(missed_2, 50) << "1 s of 10 ms ticks without member 2";
   // ...and it came back: the last episodes had its proposals.
   EXPECT_LE(missed_2_at_end, 3) << ReadText(run + "/arbiter.csv");
-  // The plant kept its rate meanwhile: no tick skipped, and the ticks of
-  // the second after the stop were on time (well within a period).
+  // The plant kept its rate meanwhile: no more ticks skipped than a
+  // starved machine skips, and the ticks of the second after the stop were
+  // on time (well within a period).
   const Rows ticks = ReadCsv(run + "/ticks.csv");
   std::vector<double> lateness;
   for (size_t r = ticks_before; r < std::min(ticks.size(), ticks_before + 100);
@@ -228,7 +241,8 @@ TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
   }
   ASSERT_FALSE(lateness.empty());
   EXPECT_LT(Median(lateness), 2000) << summary;
-  EXPECT_TRUE(Contains(summary, "0 ticks skipped")) << summary;
+  EXPECT_GE(SkippedTicks(summary), 0) << summary;
+  EXPECT_LE(SkippedTicks(summary), kStarvedTicks) << summary;
   std::printf("member 2 missing %.0f member-steps, others %.0f\n%s", missed_2,
               missed_others, summary.c_str());
 }
@@ -260,7 +274,9 @@ TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
   const std::string summary = ReadText(run + "/summary.txt");
   // The decisions of the stopped steps came, late, and were counted.
   EXPECT_GE(NumberAfter(summary, "%), "), 1) << summary;
-  EXPECT_TRUE(Contains(summary, "0 ticks skipped")) << summary;
+  // 2 × 0.3 s would be 60 skipped ticks had the sim waited for the arbiter.
+  EXPECT_GE(SkippedTicks(summary), 0) << summary;
+  EXPECT_LE(SkippedTicks(summary), kStarvedTicks) << summary;
   EXPECT_EQ(NumberAfter(summary, " ticks, "), not_final) << summary;
   std::printf("%lld steps held or safe\n%s", static_cast<long long>(not_final),
               summary.c_str());

@@ -22,8 +22,15 @@ using namespace hbf::testing;  // NOLINT(build/namespaces)
 // A tmux server of this test process only.
 class Tmux {
  public:
+  // A tmux server exits with its last session: the session that holds it
+  // keeps it up between the sessions that end (a new-session that races a
+  // server on its way out fails with "server exited unexpectedly").
   explicit Tmux(const std::string& dir)
-      : dir_(dir), server_("hbftop" + std::to_string(getpid())) {}
+      : dir_(dir), server_("hbftop" + std::to_string(getpid())) {
+    const auto r =
+        RunCommand(Base() + " new-session -d -s keeper 'sleep 3600'");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
   ~Tmux() { RunCommand(Base() + " kill-server 2>/dev/null"); }
   Tmux(const Tmux&) = delete;
   Tmux& operator=(const Tmux&) = delete;
