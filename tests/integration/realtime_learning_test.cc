@@ -26,12 +26,11 @@ using testing::MeanOfLastTestReturns;
 using testing::ReadText;
 using testing::RunCommand;
 
-// Disabled: not yet reliable. Of three clean-clone runs at time scale 3 or
-// 3.5, two swung up (-815.6, -804.6) and one stayed at -3508 with 91 % of
-// its updates; a real-time run is not reproducible, and this ensemble can
-// settle on a policy that hangs. Issue 13 stays open until it passes
-// reliably. Run it with --gtest_also_run_disabled_tests.
-TEST(RealtimeLearningTest, DISABLED_ReducedPendulumEnsembleSwingsUpInRealTime) {
+// The ensemble explores with OU noise (configs/pendulum/reduced.ini). With
+// the paper's Gaussian noise it sat at -3508 in lockstep with 5 of run seeds
+// 1-6, and one of three real-time runs (not reproducible: each is a draw)
+// met the same trap.
+TEST(RealtimeLearningTest, ReducedPendulumEnsembleSwingsUpInRealTime) {
   const std::string dir = FreshDir("realtime_learning");
   const auto run = RunCommand(
       "launch_scripts/run_local.sh configs/pendulum/reduced.ini "
