@@ -27,9 +27,9 @@ using testing::ReadText;
 using testing::RunCommand;
 
 // The ensemble explores with OU noise (configs/pendulum/reduced.ini). With
-// the paper's Gaussian noise it sat at -3508 in lockstep with 5 of run seeds
-// 1-6, and one of three real-time runs (not reproducible: each is a draw)
-// met the same trap.
+// the paper's Gaussian noise it failed in lockstep with 5 of run seeds 1-6
+// (4 of them at -3508, the saturated trap), and one of three real-time runs
+// (not reproducible: each is a draw) met the same trap.
 TEST(RealtimeLearningTest, ReducedPendulumEnsembleSwingsUpInRealTime) {
   const std::string dir = FreshDir("realtime_learning");
   const auto run = RunCommand(

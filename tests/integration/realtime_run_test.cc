@@ -44,7 +44,8 @@ double Median(std::vector<double> x) {
 std::string Realtime() { return " --run.mode realtime --run.time_scale 3"; }
 
 // The ticks hbf-sim skipped because it came to them more than a period late
-// (run/tick_schedule.h), from the summary's real-time line.
+// (run/tick_schedule.h), from the summary's real-time line (a failure when
+// the line is missing).
 long SkippedTicks(const std::string& summary) {
   return NumberAfter(summary, "late final actions, ");
 }
@@ -241,7 +242,6 @@ TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
   }
   ASSERT_FALSE(lateness.empty());
   EXPECT_LT(Median(lateness), 2000) << summary;
-  EXPECT_GE(SkippedTicks(summary), 0) << summary;
   EXPECT_LE(SkippedTicks(summary), kStarvedTicks) << summary;
   std::printf("member 2 missing %.0f member-steps, others %.0f\n%s", missed_2,
               missed_others, summary.c_str());
@@ -275,7 +275,6 @@ TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
   // The decisions of the stopped steps came, late, and were counted.
   EXPECT_GE(NumberAfter(summary, "%), "), 1) << summary;
   // 2 × 0.3 s would be 60 skipped ticks had the sim waited for the arbiter.
-  EXPECT_GE(SkippedTicks(summary), 0) << summary;
   EXPECT_LE(SkippedTicks(summary), kStarvedTicks) << summary;
   EXPECT_EQ(NumberAfter(summary, " ticks, "), not_final) << summary;
   std::printf("%lld steps held or safe\n%s", static_cast<long long>(not_final),
