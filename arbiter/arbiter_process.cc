@@ -372,10 +372,11 @@ void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
 }
 
 void ArbiterProcess::Impl::Subscribe() {
-  bus_->Subscribe<step_t>(
+  // Steps and proposals are the control path: read by this thread itself.
+  bus_->SubscribeDirect<step_t>(
       kStepChannel,
       [this](const step_t& msg, const std::string&) { OnStep(msg); });
-  bus_->Subscribe<proposal_t>(
+  bus_->SubscribeDirect<proposal_t>(
       kProposalChannelPattern,
       [this](const proposal_t& msg, const std::string&) { OnProposal(msg); });
   bus_->Subscribe<learner_status_t>(
@@ -419,6 +420,10 @@ int ArbiterProcess::Impl::Run() {
   JoinRun();
   if (!joined_) return kExitStopped;
   Subscribe();
+  if (run_.config.realtime) {
+    std::fprintf(stderr, "[arbiter] %s\n",
+                 bus_->direct_receive_status().c_str());
+  }
   watcher_->Heard();
   PublishStatus(true);
   Outcome outcome = Outcome::Completed();

@@ -5,7 +5,8 @@
 #             messages (wire_check), run key files and when a run needs one
 #             (key_file, run_key_policy); header-only random numbers, clocks and
 #             checks. No LCM.
-#   hbf_bus   LcmBus, its kernel-side channel filter and the authentication
+#   hbf_bus   LcmBus, its kernel-side channel filter, its own receive socket
+#             for the control path (direct_receiver) and the authentication
 #             trailer of its messages (message_auth). Links LCM and
 #             libsodium.
 execute_process(COMMAND git rev-parse --short HEAD
@@ -35,6 +36,7 @@ target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
 
 add_library(hbf_bus STATIC
   channel_filter.cc
+  direct_receiver.cc
   lcm_bus.cc
   message_auth.cc)
 # The bus checks every message against its generated wire layout

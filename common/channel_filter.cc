@@ -101,14 +101,21 @@ std::optional<ChannelMatch> ChannelMatchOf(const std::string& channel_regex) {
   return match;
 }
 
+bool ChannelMatches(const ChannelMatch& match, const std::string& channel) {
+  if (!match.prefix) return channel == match.literal;
+  return channel.compare(0, match.literal.size(), match.literal) == 0;
+}
+
 std::vector<sock_filter> BuildChannelFilter(
-    const std::vector<ChannelMatch>& matches) {
+    const std::vector<ChannelMatch>& matches, OtherDatagrams others) {
   HBF_CHECK(!matches.empty());
   std::vector<sock_filter> program;
-  // Not a short LCM message (a fragment, or not LCM at all): pass it on.
+  // Not a short LCM message (a fragment, or not LCM at all): passed on or
+  // dropped, as `others` says.
   program.push_back(Statement(BPF_LD | BPF_W | BPF_ABS, kUdpHeaderBytes));
   program.push_back(Jump(BPF_JMP | BPF_JEQ | BPF_K, kLcmShortMagic, 1, 0));
-  program.push_back(Statement(BPF_RET | BPF_K, kAcceptAll));
+  program.push_back(Statement(
+      BPF_RET | BPF_K, others == OtherDatagrams::kPass ? kAcceptAll : kDrop));
   for (const ChannelMatch& m : matches) {
     HBF_CHECK(m.literal.size() <= kMaxChannelBytes);
     const std::vector<sock_filter> block = MatchBlock(m);

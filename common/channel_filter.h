@@ -32,12 +32,22 @@ struct ChannelMatch {
 /// anchored), or nothing when it is not a literal or `literal.*`.
 std::optional<ChannelMatch> ChannelMatchOf(const std::string& channel_regex);
 
+/// Whether `channel` is one that `match` expresses.
+bool ChannelMatches(const ChannelMatch& match, const std::string& channel);
+
+/// What a filter does with datagrams that are not short LCM messages
+/// (fragments of large messages, anything else): LCM's own socket must
+/// pass them, a socket that takes only short messages drops them.
+enum class OtherDatagrams { kPass, kDrop };
+
 /// The BPF program (offsets from the UDP header, as a UDP socket's filter
 /// sees a datagram) that accepts short LCM messages on a channel of
-/// `matches` and every datagram that is not a short LCM message, and drops
-/// the rest. Aborts on an empty list or a name longer than LCM allows.
+/// `matches`, passes or drops every datagram that is not a short LCM
+/// message as `others` says, and drops the rest. Aborts on an empty list
+/// or a name longer than LCM allows.
 std::vector<sock_filter> BuildChannelFilter(
-    const std::vector<ChannelMatch>& matches);
+    const std::vector<ChannelMatch>& matches,
+    OtherDatagrams others = OtherDatagrams::kPass);
 
 /// File descriptors of this process's IPv4 UDP sockets bound to `port`.
 std::vector<int> UdpSocketsBoundTo(int port);

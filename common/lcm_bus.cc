@@ -13,9 +13,27 @@
 #include <string>
 #include <utility>
 
+#include "common/clock.h"
 #include "common/run_key_policy.h"
 
 namespace hbf {
+
+namespace {
+
+bool SwitchedOff(const char* variable) {
+  const char* setting = std::getenv(variable);
+  return setting != nullptr && std::string(setting) == "0";
+}
+
+// LCM opens its receive socket at a bus's first subscription, and the bus
+// finds it as the socket on the run's port that appeared then: sockets of
+// other buses of the process (LCM's or direct ones) must not open meanwhile.
+std::mutex& SocketOpeningMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+}  // namespace
 
 LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
     : url_(WithReceiveBuffer(url, receive_buffer_bytes)) {
@@ -25,9 +43,17 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
                              "' (for udpm:// a multicast route is needed, e.g. "
                              "'ip route add 224.0.0.0/4 dev lo')");
   }
-  const char* setting = std::getenv("HBF_KERNEL_FILTER");
-  const bool switched_off = setting != nullptr && std::string(setting) == "0";
-  filter_port_ = switched_off ? -1 : UdpmPort(url_);
+  filter_port_ = SwitchedOff("HBF_KERNEL_FILTER") ? -1 : UdpmPort(url_);
+  // The direct socket takes only its own channels through the kernel
+  // filter: without one it would wake for every datagram of the run.
+  direct_allowed_ = filter_port_ > 0 && !SwitchedOff("HBF_DIRECT_RECEIVE");
+  if (UdpmPort(url_) <= 0) {
+    direct_status_ = "direct receive: off (not a udpm bus)";
+  } else if (filter_port_ <= 0) {
+    direct_status_ = "direct receive: off (HBF_KERNEL_FILTER=0)";
+  } else if (!direct_allowed_) {
+    direct_status_ = "direct receive: off (HBF_DIRECT_RECEIVE=0)";
+  }
 }
 
 LcmBus::~LcmBus() = default;
@@ -97,8 +123,7 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   // appears then, bound to the run's port, is this bus's. Buses of one
   // process take their first subscription one at a time, so a second bus
   // cannot be mistaken for this one.
-  static std::mutex first_subscription_mutex;
-  std::unique_lock<std::mutex> lock(first_subscription_mutex, std::defer_lock);
+  std::unique_lock<std::mutex> lock(SocketOpeningMutex(), std::defer_lock);
   std::vector<int> before;
   if (wanted && first) {
     lock.lock();
@@ -137,7 +162,83 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   }
 }
 
+bool LcmBus::AddDirectSubscription(const std::string& channel_regex,
+                                   std::unique_ptr<SubscriptionBase>* sub) {
+  if (!direct_allowed_) return false;
+  const std::optional<ChannelMatch> match = ChannelMatchOf(channel_regex);
+  if (!match || match->literal.empty()) {  // e.g. ".*"
+    if (!direct_) {
+      direct_status_ = "direct receive: off ('" + channel_regex +
+                       "' is not a channel or a prefix of channels)";
+    }
+    return false;
+  }
+  std::vector<ChannelMatch> matches = direct_matches_;
+  matches.push_back(*match);
+  if (!direct_) {
+    std::string why;
+    {
+      std::lock_guard<std::mutex> lock(SocketOpeningMutex());
+      direct_ = DirectReceiver::Open(url_, matches,
+                                     UdpmReceiveBufferBytes(url_), &why);
+    }
+    if (!direct_) {
+      direct_allowed_ = false;  // one refusal is enough
+      direct_status_ = "direct receive: off (" + why + ")";
+      return false;
+    }
+  } else if (!direct_->SetMatches(matches)) {
+    return false;  // this channel through LCM, the others stay direct
+  }
+  direct_matches_ = std::move(matches);
+  direct_subscriptions_.push_back(std::move(*sub));
+  direct_status_ = "direct receive: on";
+  for (const ChannelMatch& m : direct_matches_) {
+    direct_status_ += (&m == &direct_matches_.front() ? " (" : ", ") +
+                      m.literal + (m.prefix ? "*" : "");
+  }
+  direct_status_ += ")";
+  return true;
+}
+
+int LcmBus::HandleDirect() {
+  ShortLcmMessage message;
+  const DirectReceiver::Result result = direct_->Receive(&message);
+  if (result == DirectReceiver::Result::kNone) return 0;
+  ++dispatch_;  // a new message for Authenticate()
+  if (result == DirectReceiver::Result::kMalformed) {
+    counters_.decode_errors++;
+    last_decode_error_ =
+        "a datagram on the direct socket that is not a short LCM message on "
+        "its channels";
+    return 1;
+  }
+  lcm::ReceiveBuffer buffer{};
+  buffer.data = const_cast<uint8_t*>(message.data);
+  buffer.data_size = static_cast<uint32_t>(message.size);
+  buffer.recv_utime = WallMicros();
+  for (size_t i = 0; i < direct_subscriptions_.size(); ++i) {
+    if (ChannelMatches(direct_matches_[i], message.channel)) {
+      direct_subscriptions_[i]->Dispatch(&buffer, message.channel);
+    }
+  }
+  if (handler_error_)
+    std::rethrow_exception(std::exchange(handler_error_, nullptr));
+  return 1;
+}
+
 int LcmBus::HandleTimeout(int timeout_ms) {
+  if (direct_) {
+    // What is on the direct socket first: on one host a sender's datagrams
+    // then reach the handlers in the order it sent them (a step before the
+    // run's end).
+    if (HandleDirect() > 0) return 1;
+    if (timeout_ms > 0) return HandleTimeoutUs(int64_t{timeout_ms} * 1000);
+  }
+  return HandleLcm(timeout_ms);
+}
+
+int LcmBus::HandleLcm(int timeout_ms) {
   // LCM dispatches at most one message per call.
   errno = 0;
   ++dispatch_;  // a new message for Authenticate()
@@ -155,20 +256,27 @@ int LcmBus::HandleTimeout(int timeout_ms) {
 }
 
 int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
-  pollfd fd{};
-  fd.fd = lcm_->getFileno();
-  fd.events = POLLIN;
+  pollfd fds[2] = {};
+  fds[0].fd = lcm_->getFileno();
+  fds[0].events = POLLIN;
+  const nfds_t count = direct_ ? 2 : 1;
+  if (direct_) {
+    fds[1].fd = direct_->fd();
+    fds[1].events = POLLIN;
+  }
   timespec wait{};
   wait.tv_sec =
       static_cast<time_t>(std::max<int64_t>(0, timeout_us) / 1'000'000);
   wait.tv_nsec =
       static_cast<long>(std::max<int64_t>(0, timeout_us) % 1'000'000 * 1000);
-  const int ready = ::ppoll(&fd, 1, &wait, nullptr);
+  const int ready = ::ppoll(fds, count, &wait, nullptr);
   if (ready < 0) {
     if (errno == EINTR) return 0;  // a signal: the caller checks for a stop
     throw std::runtime_error("LCM receive failed on " + url_);
   }
-  return ready > 0 ? HandleTimeout(0) : 0;
+  if (ready == 0) return 0;
+  if (direct_ && fds[1].revents != 0 && HandleDirect() > 0) return 1;
+  return fds[0].revents != 0 ? HandleLcm(0) : 0;
 }
 
 int LcmBus::HandlePending() {

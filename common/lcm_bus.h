@@ -13,6 +13,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "common/channel_filter.h"
+#include "common/direct_receiver.h"
 #include "common/key_file.h"
 #include "common/lcm_url.h"
 #include "common/message_auth.h"
@@ -123,6 +124,26 @@ class LcmBus {
     AddSubscription(channel_regex, std::move(sub));
   }
 
+  /// As Subscribe(), for a channel on the run's control path: on a udpm
+  /// bus the handling thread reads its datagrams from a socket of its own
+  /// (common/direct_receiver.h), one wake-up instead of LCM's two, and they
+  /// are dispatched before anything LCM holds. Falls back to Subscribe()
+  /// (direct_receive_status() says why) for a regular expression the
+  /// kernel filter cannot express, a bus that is not udpm, a socket that
+  /// cannot be opened, HBF_KERNEL_FILTER=0 or HBF_DIRECT_RECEIVE=0.
+  template <class Msg>
+  void SubscribeDirect(
+      const std::string& channel_regex,
+      std::function<void(const Msg&, const std::string&)> handler,
+      bool filter_run = true) {
+    std::unique_ptr<SubscriptionBase> sub =
+        std::make_unique<TypedSubscription<Msg>>(this, std::move(handler),
+                                                 filter_run);
+    if (!AddDirectSubscription(channel_regex, &sub)) {
+      AddSubscription(channel_regex, std::move(sub));
+    }
+  }
+
   /// Subscribes `handler` to the raw bytes of every message on channels
   /// matching `channel_regex`, undecoded (e.g. to record a log).
   void SubscribeRaw(
@@ -147,6 +168,12 @@ class LcmBus {
   int HandlePending();
 
   const BusCounters& counters() const { return counters_; }
+
+  /// Whether SubscribeDirect() subscriptions are read from this bus's own
+  /// socket, and, when not, why (e.g. "direct receive: off (not a udpm
+  /// bus)"); "" before the first SubscribeDirect().
+  bool direct_receive_active() const { return direct_ != nullptr; }
+  const std::string& direct_receive_status() const { return direct_status_; }
 
   /// Why the last undecodable message was refused (DescribeVerdict(), with
   /// its channel); "" when none was. Read it from the thread that calls
@@ -179,6 +206,18 @@ class LcmBus {
   // subscription a filter cannot express, removes) the channel filter.
   void AddSubscription(const std::string& channel_regex,
                        std::unique_ptr<SubscriptionBase> sub);
+
+  // Takes `*sub` as a direct subscription when the bus can: returns false,
+  // `*sub` untouched, when it cannot.
+  bool AddDirectSubscription(const std::string& channel_regex,
+                             std::unique_ptr<SubscriptionBase>* sub);
+
+  // LCM's dispatch of one message (HandleTimeout() without direct receive).
+  int HandleLcm(int timeout_ms);
+
+  // Dispatches one datagram of the direct socket if one is pending: 1 when
+  // one was (a message, or a malformed datagram counted), else 0.
+  int HandleDirect();
 
   struct SubscriptionBase {
     explicit SubscriptionBase(LcmBus* bus_in) : bus(bus_in) {}
@@ -278,6 +317,12 @@ class LcmBus {
   bool kernel_filter_active_ = false;
   std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
+  // Direct receive: the socket, and the subscriptions it serves.
+  bool direct_allowed_ = false;
+  std::string direct_status_;
+  std::unique_ptr<DirectReceiver> direct_;
+  std::vector<ChannelMatch> direct_matches_;
+  std::vector<std::unique_ptr<SubscriptionBase>> direct_subscriptions_;
   std::exception_ptr handler_error_;  // thrown by a handler, not yet rethrown
   std::string last_decode_error_;     // see last_decode_error()
   std::string last_auth_error_;       // see last_auth_error()

@@ -55,6 +55,25 @@ int UdpmPort(const std::string& url) {
   return port > 0 && port < 65536 ? port : -1;
 }
 
+std::string UdpmGroup(const std::string& url) {
+  if (!StartsWith(url, "udpm://")) return "";
+  std::string host = url.substr(std::string("udpm://").size());
+  host = host.substr(0, host.find('?'));
+  host = host.substr(0, host.find(':'));
+  return host.empty() ? "239.255.76.67" : host;  // LCM's default group
+}
+
+int UdpmReceiveBufferBytes(const std::string& url) {
+  if (!StartsWith(url, "udpm://")) return 0;
+  const std::string value = QueryValue(url, "recv_buf_size");
+  if (value.empty() || value.size() > 10 ||
+      value.find_first_not_of("0123456789") != std::string::npos) {
+    return 0;
+  }
+  const long long bytes = std::stoll(value);
+  return bytes > 0 && bytes <= 0x7fffffff ? static_cast<int>(bytes) : 0;
+}
+
 int LcmUrlTtl(const std::string& url) {
   if (!StartsWith(url, "udpm://")) return -1;
   const std::string ttl = QueryValue(url, "ttl");

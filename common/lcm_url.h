@@ -28,4 +28,12 @@ int LcmUrlTtl(const std::string& url);
 /// URL of another scheme or with an unreadable port.
 int UdpmPort(const std::string& url);
 
+/// The multicast group of a udpm URL (LCM's 239.255.76.67 when the URL
+/// names none), or "" for a URL of another scheme.
+std::string UdpmGroup(const std::string& url);
+
+/// The recv_buf_size of a udpm URL in bytes, or 0 when it names none (or
+/// not a positive integer).
+int UdpmReceiveBufferBytes(const std::string& url);
+
 }  // namespace hbf

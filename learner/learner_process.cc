@@ -557,15 +557,16 @@ std::string LearnerProcess::Impl::Checkpoint(const std::string& path) {
 }
 
 void LearnerProcess::Impl::Subscribe() {
-  bus_->Subscribe<step_t>(kStepChannel,
-                          [this](const step_t& msg, const std::string&) {
-                            // Handled after the queue is drained (HandleInbox),
-                            // so that a learner that fell behind sees how far
-                            // behind it is.
-                            watcher_->Heard();
-                            inbox_.push_back(msg);
-                            inbox_us_.push_back(MonotonicMicros());
-                          });
+  // The step is the control path: read by this thread itself.
+  bus_->SubscribeDirect<step_t>(kStepChannel,
+                                [this](const step_t& msg, const std::string&) {
+                                  // Handled after the queue is drained
+                                  // (HandleInbox), so that a learner that fell
+                                  // behind sees how far behind it is.
+                                  watcher_->Heard();
+                                  inbox_.push_back(msg);
+                                  inbox_us_.push_back(MonotonicMicros());
+                                });
   bus_->Subscribe<run_end_t>(
       kRunEndChannel,
       [this](const run_end_t&, const std::string&) { ended_ = true; });
@@ -602,6 +603,10 @@ int LearnerProcess::Impl::Run() {
   BuildAgent();
   if (config_.realtime) StartRealtime();
   Subscribe();
+  if (config_.realtime) {
+    std::fprintf(stderr, "[learner %d] %s\n", options_.member,
+                 bus_->direct_receive_status().c_str());
+  }
   state_ = learner_status_t::READY;
   StartHeartbeat();
   watcher_->Heard();

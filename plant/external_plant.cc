@@ -42,7 +42,8 @@ void ExternalPlant::Subscribe() {
         }
       },
       /*filter_run=*/false);
-  bus_->Subscribe<plant_state_t>(
+  // The plant's state is the control path: read by this thread itself.
+  bus_->SubscribeDirect<plant_state_t>(
       kPlantStateChannel, [this](const plant_state_t& msg, const std::string&) {
         std::string why;
         if (session_.OnState(msg, MonotonicMicros(), &why) ==

@@ -324,7 +324,8 @@ int PlantServer::Impl::Run() {
   bus_ = std::make_unique<LcmBus>(options_.lcm_url);
   ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
                   options_.log_prefix);
-  bus_->Subscribe<plant_command_t>(
+  // The command is the control path: read by this thread itself.
+  bus_->SubscribeDirect<plant_command_t>(
       kPlantCommandChannel,
       [this](const plant_command_t& c, const std::string&) { OnCommand(c); },
       /*filter_run=*/false);

@@ -297,7 +297,8 @@ void SimProcess::Impl::Subscribe() {
           late_proposals_ = msg.late;
         }
       });
-  bus_->Subscribe<final_action_t>(
+  // The final action is the control path: read by this thread itself.
+  bus_->SubscribeDirect<final_action_t>(
       kActionChannel, [this](const final_action_t& msg, const std::string&) {
         const int64_t now = MonotonicMicros();
         if (config_.realtime && exchange_->awaiting() && now > deadline_us_) {
@@ -854,6 +855,9 @@ int SimProcess::Impl::Run() {
         std::make_unique<RealtimeReport>(config_.out, config_.num_members());
   }
   Subscribe();
+  if (config_.realtime) {
+    std::fprintf(stderr, "[sim] %s\n", bus_->direct_receive_status().c_str());
+  }
   try {
     WaitForPeers();
   } catch (const std::runtime_error& e) {

@@ -33,5 +33,20 @@ TEST(LcmUrlTest, UdpmPort) {
   EXPECT_EQ(UdpmPort("memq://"), -1);
 }
 
+TEST(LcmUrlTest, UdpmGroupAndReceiveBuffer) {
+  EXPECT_EQ(UdpmGroup("udpm://239.255.76.68:7667?ttl=0"), "239.255.76.68");
+  EXPECT_EQ(UdpmGroup("udpm://239.255.76.69?ttl=1"), "239.255.76.69");
+  EXPECT_EQ(UdpmGroup("udpm://"), "239.255.76.67");
+  EXPECT_EQ(UdpmGroup("udpm://:7700"), "239.255.76.67");
+  EXPECT_EQ(UdpmGroup("memq://"), "");
+  EXPECT_EQ(UdpmReceiveBufferBytes("udpm://239.255.76.67:7667?ttl=0&"
+                                   "recv_buf_size=4194304"),
+            4194304);
+  EXPECT_EQ(UdpmReceiveBufferBytes("udpm://239.255.76.67:7667?ttl=0"), 0);
+  EXPECT_EQ(UdpmReceiveBufferBytes("udpm://?recv_buf_size=x"), 0);
+  EXPECT_EQ(UdpmReceiveBufferBytes("udpm://?recv_buf_size=99999999999"), 0);
+  EXPECT_EQ(UdpmReceiveBufferBytes("tcpq://?recv_buf_size=1"), 0);
+}
+
 }  // namespace
 }  // namespace hbf

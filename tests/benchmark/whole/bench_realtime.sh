@@ -97,6 +97,8 @@ run_case() {
   wait "$watcher" || true
   grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
+  grep -h "direct receive:" "$out/$name/logs/sim.log" "$out/$name/logs/arbiter.log" \
+    "$out/$name/logs/learner_00.log"
   figures "$out/$name" "$warmup"
   echo "thread use (CPU time, run-queue wait and context switches per step):"
   sed 's/^/  /' "$out/$name.threads"

@@ -1,0 +1,295 @@
+// Tests common/direct_receiver.cc: the parse of LCM's short message, and,
+// over real UDP multicast inside the test's private network namespace
+// (hbf_test NETNS), LcmBus::SubscribeDirect(): every message once, in the
+// order sent, beside LCM's own subscriptions, and the ways it falls back.
+#include "common/direct_receiver.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/channels.h"
+#include "common/clock.h"
+#include "common/lcm_bus.h"
+#include "hbf/run_end_t.hpp"
+#include "hbf/step_t.hpp"
+
+namespace hbf {
+namespace {
+
+constexpr int kPort = 7675;
+constexpr const char* kUrl = "udpm://239.255.76.67:7675?ttl=0";
+
+// LCM 1.3.1's short message: "LC02", a sequence number, channel, NUL, data.
+std::vector<uint8_t> ShortMessage(const std::string& channel,
+                                  const std::vector<uint8_t>& data) {
+  std::vector<uint8_t> datagram = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 7};
+  datagram.insert(datagram.end(), channel.begin(), channel.end());
+  datagram.push_back(0);
+  datagram.insert(datagram.end(), data.begin(), data.end());
+  return datagram;
+}
+
+TEST(ParseShortLcmMessageTest, ChannelAndDataOfAShortMessage) {
+  const std::vector<uint8_t> datagram = ShortMessage("HBF_STEP", {1, 2, 3});
+  ShortLcmMessage message;
+  ASSERT_TRUE(ParseShortLcmMessage(datagram.data(), datagram.size(), &message));
+  EXPECT_EQ(message.channel, "HBF_STEP");
+  ASSERT_EQ(message.size, 3u);
+  EXPECT_EQ(message.data, datagram.data() + 8 + 9);
+  EXPECT_EQ(message.data[2], 3);
+  // No data at all is still a message (its decoder refuses it).
+  const std::vector<uint8_t> empty = ShortMessage("A", {});
+  ASSERT_TRUE(ParseShortLcmMessage(empty.data(), empty.size(), &message));
+  EXPECT_EQ(message.channel, "A");
+  EXPECT_EQ(message.size, 0u);
+  // The longest name LCM allows, 63 bytes.
+  const std::vector<uint8_t> longest = ShortMessage(std::string(63, 'C'), {9});
+  ASSERT_TRUE(ParseShortLcmMessage(longest.data(), longest.size(), &message));
+  EXPECT_EQ(message.channel.size(), 63u);
+  EXPECT_EQ(message.size, 1u);
+}
+
+TEST(ParseShortLcmMessageTest, RefusesWhatIsNotOne) {
+  ShortLcmMessage message;
+  const std::vector<uint8_t> good = ShortMessage("HBF_STEP", {1});
+  for (size_t size = 0; size < 10; ++size) {
+    EXPECT_FALSE(ParseShortLcmMessage(good.data(), size, &message)) << size;
+  }
+  std::vector<uint8_t> fragment = good;
+  fragment[3] = 0x33;  // "LC03": a fragment of a large message
+  EXPECT_FALSE(
+      ParseShortLcmMessage(fragment.data(), fragment.size(), &message));
+  const std::vector<uint8_t> nameless = ShortMessage("", {1, 2});
+  EXPECT_FALSE(
+      ParseShortLcmMessage(nameless.data(), nameless.size(), &message));
+  // A name of 64 bytes has no NUL where LCM allows one.
+  const std::vector<uint8_t> too_long = ShortMessage(std::string(64, 'C'), {});
+  EXPECT_FALSE(
+      ParseShortLcmMessage(too_long.data(), too_long.size(), &message));
+  // A name that runs to the end of the datagram.
+  std::vector<uint8_t> unterminated = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 7};
+  for (char c : std::string("HBF_STEP")) unterminated.push_back(c);
+  EXPECT_FALSE(
+      ParseShortLcmMessage(unterminated.data(), unterminated.size(), &message));
+}
+
+step_t Step(int64_t step) {
+  step_t s{};
+  s.utime = WallMicros();
+  s.run_id = 1;
+  s.step = step;
+  s.needs_action = true;
+  s.observation_dim = 2;
+  s.state_dim = 1;
+  s.action_dim = 1;
+  s.prev_observation.assign(2, 0.f);
+  s.prev_action.assign(1, 0.f);
+  s.observation.assign(2, 0.5f);
+  s.state.assign(1, 0.25);
+  return s;
+}
+
+// Dispatches on `bus` until `done()` or 5 s pass.
+template <class Done>
+void DispatchUntil(LcmBus& bus, Done done) {
+  const int64_t deadline = MonotonicMicros() + 5'000'000;
+  while (!done() && MonotonicMicros() < deadline) bus.HandleTimeout(50);
+}
+
+// Sends `datagram` to the test's group and port from a plain UDP socket.
+void SendRaw(const std::vector<uint8_t>& datagram) {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  unsigned char ttl = 0;
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(kPort);
+  inet_pton(AF_INET, "239.255.76.67", &to.sin_addr);
+  EXPECT_EQ(sendto(fd, datagram.data(), datagram.size(), 0,
+                   reinterpret_cast<sockaddr*>(&to), sizeof(to)),
+            static_cast<ssize_t>(datagram.size()));
+  close(fd);
+}
+
+class DirectReceiveTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv("HBF_DIRECT_RECEIVE");
+    unsetenv("HBF_KERNEL_FILTER");
+  }
+  void TearDown() override { SetUp(); }
+};
+
+// A step on the direct socket, the run's end through LCM, from one
+// publisher: each message once, and the end only after every step sent
+// before it (what the learner's and the arbiter's ends rely on).
+TEST_F(DirectReceiveTest, EveryMessageOnceInTheOrderSent) {
+  LcmBus receiver(kUrl);
+  std::vector<int64_t> steps;
+  int64_t steps_at_end = -1;
+  receiver.SubscribeDirect<step_t>(
+      kStepChannel,
+      [&](const step_t& s, const std::string&) { steps.push_back(s.step); });
+  receiver.Subscribe<run_end_t>(
+      kRunEndChannel, [&](const run_end_t&, const std::string&) {
+        steps_at_end = static_cast<int64_t>(steps.size());
+      });
+  ASSERT_TRUE(receiver.direct_receive_active());
+  EXPECT_EQ(receiver.direct_receive_status(), "direct receive: on (HBF_STEP)");
+  // LCM's socket and the direct one.
+  EXPECT_EQ(UdpSocketsBoundTo(kPort).size(), 2u);
+
+  LcmBus publisher(kUrl);
+  constexpr int kSteps = 300;
+  for (int i = 0; i < kSteps; ++i) {
+    ASSERT_TRUE(publisher.Publish(kStepChannel, Step(i)));
+    if (i % 50 == 49) {
+      run_end_t end{};
+      end.run_id = 1;
+      end.reason = "a test";
+      ASSERT_TRUE(publisher.Publish(kRunEndChannel, end));
+      DispatchUntil(receiver, [&] { return steps_at_end == i + 1; });
+      EXPECT_EQ(steps_at_end, i + 1) << "the end overtook a step";
+    }
+  }
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  for (int i = 0; i < kSteps; ++i) EXPECT_EQ(steps[i], i);
+  receiver.HandlePending();
+  EXPECT_EQ(steps.size(), static_cast<size_t>(kSteps)) << "a step twice";
+  EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
+}
+
+TEST_F(DirectReceiveTest, TwoBusesOfAProcessEachGetEveryMessage) {
+  LcmBus first(kUrl);
+  LcmBus second(kUrl);
+  int first_got = 0;
+  int second_got = 0;
+  first.SubscribeDirect<step_t>(
+      kStepChannel, [&](const step_t&, const std::string&) { ++first_got; });
+  second.SubscribeDirect<step_t>(
+      kStepChannel, [&](const step_t&, const std::string&) { ++second_got; });
+  ASSERT_TRUE(first.direct_receive_active());
+  ASSERT_TRUE(second.direct_receive_active());
+  LcmBus publisher(kUrl);
+  for (int i = 0; i < 20; ++i)
+    ASSERT_TRUE(publisher.Publish(kStepChannel, Step(i)));
+  DispatchUntil(first, [&] { return first_got == 20; });
+  DispatchUntil(second, [&] { return second_got == 20; });
+  EXPECT_EQ(first_got, 20);
+  EXPECT_EQ(second_got, 20);
+}
+
+// The kernel filter keeps other channels and other datagrams off the
+// direct socket; garbage on its own channel is counted, not passed on.
+TEST_F(DirectReceiveTest, OnlyItsChannelsAndGarbageCounted) {
+  LcmBus receiver(kUrl);
+  std::vector<std::string> channels;
+  receiver.SubscribeDirect<step_t>(
+      "HBF_DIRECT_.*",
+      [&](const step_t&, const std::string& ch) { channels.push_back(ch); });
+  ASSERT_TRUE(receiver.direct_receive_active());
+  EXPECT_EQ(receiver.direct_receive_status(),
+            "direct receive: on (HBF_DIRECT_*)");
+  LcmBus publisher(kUrl);
+  ASSERT_TRUE(publisher.Publish("HBF_OTHER", Step(0)));
+  ASSERT_TRUE(publisher.Publish("HBF_DIRECT", Step(1)));
+  SendRaw({'n', 'o', 't', ' ', 'L', 'C', 'M'});
+  SendRaw(ShortMessage("HBF_DIRECT_GARBAGE", {1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  ASSERT_TRUE(publisher.Publish("HBF_DIRECT_02", Step(2)));
+  DispatchUntil(receiver, [&] { return !channels.empty(); });
+  receiver.HandlePending();
+  ASSERT_EQ(channels.size(), 1u);
+  EXPECT_EQ(channels[0], "HBF_DIRECT_02");
+  EXPECT_EQ(receiver.counters().decode_errors.load(), 1);
+}
+
+TEST_F(DirectReceiveTest, HandlerErrorReachesTheCaller) {
+  LcmBus receiver(kUrl);
+  std::vector<int64_t> handled;
+  receiver.SubscribeDirect<step_t>(kStepChannel,
+                                   [&](const step_t& s, const std::string&) {
+                                     if (s.step == 0)
+                                       throw std::runtime_error("cannot write");
+                                     handled.push_back(s.step);
+                                   });
+  LcmBus publisher(kUrl);
+  ASSERT_TRUE(publisher.Publish(kStepChannel, Step(0)));
+  ASSERT_TRUE(publisher.Publish(kStepChannel, Step(1)));
+  int thrown = 0;
+  const int64_t deadline = MonotonicMicros() + 5'000'000;
+  while (handled.empty() && MonotonicMicros() < deadline) {
+    try {
+      receiver.HandleTimeout(50);
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "cannot write");
+      ++thrown;
+    }
+  }
+  EXPECT_EQ(thrown, 1);
+  EXPECT_EQ(handled, std::vector<int64_t>{1});
+}
+
+// Each way it falls back still delivers every message, through LCM.
+void ExpectDeliveredThroughLcm(const std::string& pattern,
+                               const std::string& status) {
+  LcmBus receiver(kUrl);
+  int got = 0;
+  receiver.SubscribeDirect<step_t>(
+      pattern, [&](const step_t&, const std::string&) { ++got; });
+  EXPECT_FALSE(receiver.direct_receive_active()) << pattern;
+  EXPECT_EQ(receiver.direct_receive_status(), status);
+  EXPECT_EQ(UdpSocketsBoundTo(kPort).size(), 1u) << "LCM's socket only";
+  LcmBus publisher(kUrl);
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE(publisher.Publish(kStepChannel, Step(i)));
+  }
+  DispatchUntil(receiver, [&] { return got == 10; });
+  EXPECT_EQ(got, 10) << pattern;
+}
+
+TEST_F(DirectReceiveTest, SwitchedOffByTheEnvironment) {
+  setenv("HBF_DIRECT_RECEIVE", "0", 1);
+  ExpectDeliveredThroughLcm(kStepChannel,
+                            "direct receive: off (HBF_DIRECT_RECEIVE=0)");
+  unsetenv("HBF_DIRECT_RECEIVE");
+  setenv("HBF_KERNEL_FILTER", "0", 1);
+  ExpectDeliveredThroughLcm(kStepChannel,
+                            "direct receive: off (HBF_KERNEL_FILTER=0)");
+}
+
+TEST_F(DirectReceiveTest, APatternTheFilterCannotExpressGoesThroughLcm) {
+  ExpectDeliveredThroughLcm("HBF_(STEP|ACTION)",
+                            "direct receive: off ('HBF_(STEP|ACTION)' is not "
+                            "a channel or a prefix of channels)");
+  ExpectDeliveredThroughLcm(
+      ".*",
+      "direct receive: off ('.*' is not a channel or a prefix of "
+      "channels)");
+}
+
+TEST_F(DirectReceiveTest, NotUdpmMeansLcm) {
+  LcmBus receiver("memq://");
+  int got = 0;
+  receiver.SubscribeDirect<step_t>(
+      kStepChannel, [&](const step_t&, const std::string&) { ++got; });
+  EXPECT_FALSE(receiver.direct_receive_active());
+  EXPECT_EQ(receiver.direct_receive_status(),
+            "direct receive: off (not a udpm bus)");
+  ASSERT_TRUE(receiver.Publish(kStepChannel, Step(0)));
+  DispatchUntil(receiver, [&] { return got == 1; });
+  EXPECT_EQ(got, 1);
+}
+
+}  // namespace
+}  // namespace hbf
