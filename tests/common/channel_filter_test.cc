@@ -210,7 +210,8 @@ TEST(ChannelFilterUdpmTest, LargeMessageOnSubscribedChannelArrives) {
   LcmBus publisher(kUrl);
   step_t big{};
   big.run_id = 1;
-  // The widest step the protocol accepts, 4 KB: LCM sends it in fragments.
+  // The widest step the protocol accepts, 4 KB: one LCM datagram (LCM
+  // 1.3.1 splits only above 65 499 bytes), fragmented by IP on the wire.
   big.observation_dim = kMaxObservationDim;
   big.state_dim = kMaxStateDim;
   big.action_dim = 1;

@@ -214,6 +214,30 @@ TEST_F(DirectReceiveTest, OnlyItsChannelsAndGarbageCounted) {
   EXPECT_EQ(receiver.counters().decode_errors.load(), 1);
 }
 
+// The widest step the protocol accepts (4 KB) is still one datagram: LCM
+// 1.3.1 fragments only above 65 499 bytes with the channel name.
+TEST_F(DirectReceiveTest, TheWidestStepArrives) {
+  LcmBus receiver(kUrl);
+  size_t width = 0;
+  receiver.SubscribeDirect<step_t>(kStepChannel,
+                                   [&](const step_t& s, const std::string&) {
+                                     width = s.observation.size();
+                                   });
+  ASSERT_TRUE(receiver.direct_receive_active());
+  step_t wide = Step(0);
+  wide.observation_dim = kMaxObservationDim;
+  wide.state_dim = kMaxStateDim;
+  wide.prev_observation.assign(kMaxObservationDim, 0.5f);
+  wide.observation.assign(kMaxObservationDim, 0.25f);
+  wide.state.assign(kMaxStateDim, 1.0);
+  ASSERT_GT(wide.getEncodedSize(), 4000);
+  LcmBus publisher(kUrl);
+  ASSERT_TRUE(publisher.Publish(kStepChannel, wide));
+  DispatchUntil(receiver, [&] { return width > 0; });
+  EXPECT_EQ(width, static_cast<size_t>(kMaxObservationDim));
+  EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
+}
+
 TEST_F(DirectReceiveTest, HandlerErrorReachesTheCaller) {
   LcmBus receiver(kUrl);
   std::vector<int64_t> handled;
