@@ -4,9 +4,6 @@
 // and passes everything it did.
 #include "common/channel_filter.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,6 +22,7 @@
 #include "common/lcm_bus.h"
 #include "hbf/proposal_t.hpp"
 #include "hbf/step_t.hpp"
+#include "tests/common/raw_datagram.h"
 
 namespace hbf {
 namespace {
@@ -178,17 +176,9 @@ TEST(ChannelFilterUdpmTest, KernelDropsOnlyUnsubscribedChannels) {
   LcmBus publisher(kUrl);
   const int unwanted = PublishMix(publisher);
   // A datagram that is not LCM passes the filter (LCM ignores it).
-  const int raw = socket(AF_INET, SOCK_DGRAM, 0);
-  ASSERT_GE(raw, 0);
-  sockaddr_in group{};
-  group.sin_family = AF_INET;
-  group.sin_port = htons(kPort);
-  inet_pton(AF_INET, "239.255.76.67", &group.sin_addr);
-  const char junk[] = "not an LCM datagram";
-  ASSERT_GT(sendto(raw, junk, sizeof(junk), 0,
-                   reinterpret_cast<sockaddr*>(&group), sizeof(group)),
+  const std::string junk = "not an LCM datagram";
+  ASSERT_GT(SendToGroup(kPort, std::vector<uint8_t>(junk.begin(), junk.end())),
             0);
-  close(raw);
 
   ExpectEveryWantedMessage(receiver.bus, receiver.got);
   EXPECT_EQ(receiver.bus.counters().decode_errors.load(), 0);

@@ -4,11 +4,6 @@
 // order sent, beside LCM's own subscriptions, and the ways it falls back.
 #include "common/direct_receiver.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -22,6 +17,7 @@
 #include "common/lcm_bus.h"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
+#include "tests/common/raw_datagram.h"
 
 namespace hbf {
 namespace {
@@ -29,18 +25,8 @@ namespace {
 constexpr int kPort = 7675;
 constexpr const char* kUrl = "udpm://239.255.76.67:7675?ttl=0";
 
-// LCM 1.3.1's short message: "LC02", a sequence number, channel, NUL, data.
-std::vector<uint8_t> ShortMessage(const std::string& channel,
-                                  const std::vector<uint8_t>& data) {
-  std::vector<uint8_t> datagram = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 7};
-  datagram.insert(datagram.end(), channel.begin(), channel.end());
-  datagram.push_back(0);
-  datagram.insert(datagram.end(), data.begin(), data.end());
-  return datagram;
-}
-
 TEST(ParseShortLcmMessageTest, ChannelAndDataOfAShortMessage) {
-  const std::vector<uint8_t> datagram = ShortMessage("HBF_STEP", {1, 2, 3});
+  const std::vector<uint8_t> datagram = ShortLcmDatagram("HBF_STEP", {1, 2, 3});
   ShortLcmMessage message;
   ASSERT_TRUE(ParseShortLcmMessage(datagram.data(), datagram.size(), &message));
   EXPECT_EQ(message.channel, "HBF_STEP");
@@ -48,12 +34,13 @@ TEST(ParseShortLcmMessageTest, ChannelAndDataOfAShortMessage) {
   EXPECT_EQ(message.data, datagram.data() + 8 + 9);
   EXPECT_EQ(message.data[2], 3);
   // No data at all is still a message (its decoder refuses it).
-  const std::vector<uint8_t> empty = ShortMessage("A", {});
+  const std::vector<uint8_t> empty = ShortLcmDatagram("A", {});
   ASSERT_TRUE(ParseShortLcmMessage(empty.data(), empty.size(), &message));
   EXPECT_EQ(message.channel, "A");
   EXPECT_EQ(message.size, 0u);
   // The longest name LCM allows, 63 bytes.
-  const std::vector<uint8_t> longest = ShortMessage(std::string(63, 'C'), {9});
+  const std::vector<uint8_t> longest =
+      ShortLcmDatagram(std::string(63, 'C'), {9});
   ASSERT_TRUE(ParseShortLcmMessage(longest.data(), longest.size(), &message));
   EXPECT_EQ(message.channel.size(), 63u);
   EXPECT_EQ(message.size, 1u);
@@ -61,7 +48,7 @@ TEST(ParseShortLcmMessageTest, ChannelAndDataOfAShortMessage) {
 
 TEST(ParseShortLcmMessageTest, RefusesWhatIsNotOne) {
   ShortLcmMessage message;
-  const std::vector<uint8_t> good = ShortMessage("HBF_STEP", {1});
+  const std::vector<uint8_t> good = ShortLcmDatagram("HBF_STEP", {1});
   for (size_t size = 0; size < 10; ++size) {
     EXPECT_FALSE(ParseShortLcmMessage(good.data(), size, &message)) << size;
   }
@@ -69,16 +56,17 @@ TEST(ParseShortLcmMessageTest, RefusesWhatIsNotOne) {
   fragment[3] = 0x33;  // "LC03": a fragment of a large message
   EXPECT_FALSE(
       ParseShortLcmMessage(fragment.data(), fragment.size(), &message));
-  const std::vector<uint8_t> nameless = ShortMessage("", {1, 2});
+  const std::vector<uint8_t> nameless = ShortLcmDatagram("", {1, 2});
   EXPECT_FALSE(
       ParseShortLcmMessage(nameless.data(), nameless.size(), &message));
   // A name of 64 bytes has no NUL where LCM allows one.
-  const std::vector<uint8_t> too_long = ShortMessage(std::string(64, 'C'), {});
+  const std::vector<uint8_t> too_long =
+      ShortLcmDatagram(std::string(64, 'C'), {});
   EXPECT_FALSE(
       ParseShortLcmMessage(too_long.data(), too_long.size(), &message));
   // A name that runs to the end of the datagram.
-  std::vector<uint8_t> unterminated = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 7};
-  for (char c : std::string("HBF_STEP")) unterminated.push_back(c);
+  std::vector<uint8_t> unterminated = ShortLcmDatagram("HBF_STEP", {});
+  unterminated.pop_back();
   EXPECT_FALSE(
       ParseShortLcmMessage(unterminated.data(), unterminated.size(), &message));
 }
@@ -108,18 +96,8 @@ void DispatchUntil(LcmBus& bus, Done done) {
 
 // Sends `datagram` to the test's group and port from a plain UDP socket.
 void SendRaw(const std::vector<uint8_t>& datagram) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  ASSERT_GE(fd, 0);
-  unsigned char ttl = 0;
-  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(kPort);
-  inet_pton(AF_INET, "239.255.76.67", &to.sin_addr);
-  EXPECT_EQ(sendto(fd, datagram.data(), datagram.size(), 0,
-                   reinterpret_cast<sockaddr*>(&to), sizeof(to)),
+  EXPECT_EQ(SendToGroup(kPort, datagram),
             static_cast<ssize_t>(datagram.size()));
-  close(fd);
 }
 
 class DirectReceiveTest : public ::testing::Test {
@@ -205,7 +183,7 @@ TEST_F(DirectReceiveTest, OnlyItsChannelsAndGarbageCounted) {
   ASSERT_TRUE(publisher.Publish("HBF_OTHER", Step(0)));
   ASSERT_TRUE(publisher.Publish("HBF_DIRECT", Step(1)));
   SendRaw({'n', 'o', 't', ' ', 'L', 'C', 'M'});
-  SendRaw(ShortMessage("HBF_DIRECT_GARBAGE", {1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  SendRaw(ShortLcmDatagram("HBF_DIRECT_GARBAGE", {1, 2, 3, 4, 5, 6, 7, 8, 9}));
   ASSERT_TRUE(publisher.Publish("HBF_DIRECT_02", Step(2)));
   DispatchUntil(receiver, [&] { return !channels.empty(); });
   receiver.HandlePending();

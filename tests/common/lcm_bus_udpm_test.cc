@@ -1,8 +1,5 @@
 // Tests common/lcm_bus.cc over real UDP multicast, inside the private network
 // namespace the test runs in (hbf_test NETNS).
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +17,7 @@
 #include "common/clock.h"
 #include "common/lcm_bus.h"
 #include "hbf/proposal_t.hpp"
+#include "tests/common/raw_datagram.h"
 
 namespace hbf {
 namespace {
@@ -108,24 +106,11 @@ TEST(LcmBusUdpmTest, GarbageDatagramOnSubscribedChannelIsCounted) {
       [&](const proposal_t&, const std::string&) { ++count; });
   // A raw LCM packet (short header: magic, sequence, channel, payload) whose
   // payload is garbage, sent with a plain UDP socket.
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  ASSERT_GE(fd, 0);
-  unsigned char ttl = 0;
-  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(7671);
-  inet_pton(AF_INET, "239.255.76.67", &to.sin_addr);
-  std::vector<unsigned char> packet = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 1};
-  const std::string channel = "HBF_PROPOSAL_03";
-  packet.insert(packet.end(), channel.begin(), channel.end());
-  packet.push_back(0);
-  for (int i = 0; i < 40; ++i)
-    packet.push_back(static_cast<unsigned char>(i * 7));
-  ASSERT_EQ(sendto(fd, packet.data(), packet.size(), 0,
-                   reinterpret_cast<sockaddr*>(&to), sizeof(to)),
-            static_cast<ssize_t>(packet.size()));
-  close(fd);
+  std::vector<uint8_t> garbage;
+  for (int i = 0; i < 40; ++i) garbage.push_back(static_cast<uint8_t>(i * 7));
+  const std::vector<uint8_t> packet =
+      ShortLcmDatagram("HBF_PROPOSAL_03", garbage);
+  ASSERT_EQ(SendToGroup(7671, packet), static_cast<ssize_t>(packet.size()));
   // Then a good message: it must still arrive.
   proposal_t p{};
   p.run_id = 1;
