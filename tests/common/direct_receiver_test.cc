@@ -103,10 +103,13 @@ void SendRaw(const std::vector<uint8_t>& datagram) {
 class DirectReceiveTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    setenv("HBF_DIRECT_RECEIVE", "1", 1);
+    unsetenv("HBF_KERNEL_FILTER");
+  }
+  void TearDown() override {
     unsetenv("HBF_DIRECT_RECEIVE");
     unsetenv("HBF_KERNEL_FILTER");
   }
-  void TearDown() override { SetUp(); }
 };
 
 // A step on the direct socket, the run's end through LCM, from one
@@ -261,10 +264,13 @@ void ExpectDeliveredThroughLcm(const std::string& pattern,
 }
 
 TEST_F(DirectReceiveTest, SwitchedOffByTheEnvironment) {
+  unsetenv("HBF_DIRECT_RECEIVE");  // the default: off
+  ExpectDeliveredThroughLcm(
+      kStepChannel, "direct receive: off (HBF_DIRECT_RECEIVE=1 turns it on)");
   setenv("HBF_DIRECT_RECEIVE", "0", 1);
-  ExpectDeliveredThroughLcm(kStepChannel,
-                            "direct receive: off (HBF_DIRECT_RECEIVE=0)");
-  unsetenv("HBF_DIRECT_RECEIVE");
+  ExpectDeliveredThroughLcm(
+      kStepChannel, "direct receive: off (HBF_DIRECT_RECEIVE=1 turns it on)");
+  setenv("HBF_DIRECT_RECEIVE", "1", 1);
   setenv("HBF_KERNEL_FILTER", "0", 1);
   ExpectDeliveredThroughLcm(kStepChannel,
                             "direct receive: off (HBF_KERNEL_FILTER=0)");
