@@ -18,11 +18,14 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
   const std::string dir = FreshDir("learnerfault");
   const std::string run = dir + "/run";
   const std::string url = "udpm://239.255.76.67:7821?ttl=0";
-  // 90 episodes of 100 steps: 60 learning (6000 steps), 30 test; long
-  // enough (several seconds) for the learner to come back.
-  constexpr int kEpisodes = 90;
+  // 225 episodes of 100 steps: 150 learning (15000 steps), 75 test. The
+  // restarted learner needs about 2.5 s to be back (the run's announcement
+  // comes once a second, the member claim listens for 1 s), so the run
+  // must go on well after that at its fastest: 15 s at 1000 steps/s. With
+  // 6000 steps the run ended first in 4 runs of 5 on a fast machine.
+  constexpr int kEpisodes = 225;
   Background script(
-      LaunchLocal() + SmallRun(4, 6000, 7821, 821) + " --run.out " + run,
+      LaunchLocal() + SmallRun(4, 15000, 7821, 821) + " --run.out " + run,
       dir + "/script.txt");
   const auto episodes_done = [&] {
     return static_cast<int>(ReadCsv(run + "/episodes.csv").size()) - 1;
