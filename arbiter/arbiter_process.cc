@@ -472,8 +472,10 @@ int ArbiterProcess::Impl::Run() {
             PublishWatch::Describe(report, bus_->LastPublishError()).c_str());
       }
     }
-    const double sim_silent_s =
-        (MonotonicMicros() - watcher_->last_heard_us()) * 1e-6;
+    // Judged at `now`, the time the stall check saw: a stop (SIGSTOP)
+    // while deciding or publishing above is caught by the next round's
+    // stall check, and must not count as the sim's silence in this one.
+    const double sim_silent_s = (now - watcher_->last_heard_us()) * 1e-6;
     if (sim_silent_s > run_.config.peer_timeout_s) {
       outcome = Outcome::Failed("sim lost: silent for " +
                                 FormatShort(sim_silent_s, 3) + " s");
