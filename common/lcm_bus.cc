@@ -45,18 +45,16 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
   }
   filter_port_ = SwitchedOff("HBF_KERNEL_FILTER") ? -1 : UdpmPort(url_);
   // The direct socket takes only its own channels through the kernel
-  // filter: without one it would wake for every datagram of the run. It is
-  // opt-in (HBF_DIRECT_RECEIVE=1) until a learner restarted during a run
-  // is counted back with it as without it (docs/protocol.md).
-  const char* direct = std::getenv("HBF_DIRECT_RECEIVE");
-  const bool direct_asked = direct != nullptr && std::string(direct) == "1";
-  direct_allowed_ = filter_port_ > 0 && direct_asked;
+  // filter: without one it would wake for every datagram of the run.
+  // HBF_DIRECT_RECEIVE=0 keeps the control path on LCM's receive thread
+  // (for A/B measurements, docs/real-time.md).
+  direct_allowed_ = filter_port_ > 0 && !SwitchedOff("HBF_DIRECT_RECEIVE");
   if (UdpmPort(url_) <= 0) {
     direct_status_ = "direct receive: off (not a udpm bus)";
   } else if (filter_port_ <= 0) {
     direct_status_ = "direct receive: off (HBF_KERNEL_FILTER=0)";
   } else if (!direct_allowed_) {
-    direct_status_ = "direct receive: off (HBF_DIRECT_RECEIVE=1 turns it on)";
+    direct_status_ = "direct receive: off (HBF_DIRECT_RECEIVE=0)";
   }
 }
 

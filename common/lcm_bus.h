@@ -130,8 +130,7 @@ class LcmBus {
   /// are dispatched before anything LCM holds. Falls back to Subscribe()
   /// (direct_receive_status() says why) for a regular expression the
   /// kernel filter cannot express, a bus that is not udpm, a socket that
-  /// cannot be opened, HBF_KERNEL_FILTER=0, and unless HBF_DIRECT_RECEIVE=1
-  /// is set (opt-in for now, docs/protocol.md).
+  /// cannot be opened, HBF_KERNEL_FILTER=0 and HBF_DIRECT_RECEIVE=0.
   template <class Msg>
   void SubscribeDirect(
       const std::string& channel_regex,

@@ -102,8 +102,9 @@ void SendRaw(const std::vector<uint8_t>& datagram) {
 
 class DirectReceiveTest : public ::testing::Test {
  protected:
+  // The default (on) unless a test says otherwise.
   void SetUp() override {
-    setenv("HBF_DIRECT_RECEIVE", "1", 1);
+    unsetenv("HBF_DIRECT_RECEIVE");
     unsetenv("HBF_KERNEL_FILTER");
   }
   void TearDown() override {
@@ -264,13 +265,10 @@ void ExpectDeliveredThroughLcm(const std::string& pattern,
 }
 
 TEST_F(DirectReceiveTest, SwitchedOffByTheEnvironment) {
-  unsetenv("HBF_DIRECT_RECEIVE");  // the default: off
-  ExpectDeliveredThroughLcm(
-      kStepChannel, "direct receive: off (HBF_DIRECT_RECEIVE=1 turns it on)");
   setenv("HBF_DIRECT_RECEIVE", "0", 1);
-  ExpectDeliveredThroughLcm(
-      kStepChannel, "direct receive: off (HBF_DIRECT_RECEIVE=1 turns it on)");
-  setenv("HBF_DIRECT_RECEIVE", "1", 1);
+  ExpectDeliveredThroughLcm(kStepChannel,
+                            "direct receive: off (HBF_DIRECT_RECEIVE=0)");
+  setenv("HBF_DIRECT_RECEIVE", "1", 1);  // on, as without the variable
   setenv("HBF_KERNEL_FILTER", "0", 1);
   ExpectDeliveredThroughLcm(kStepChannel,
                             "direct receive: off (HBF_KERNEL_FILTER=0)");
