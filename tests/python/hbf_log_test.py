@@ -223,6 +223,48 @@ class HbfLogTest(unittest.TestCase):
         self.assertIn("received  int8 (%d, 4)" % steps, done.stdout)
         self.assertIn("member  3: %d proposals" % steps, done.stdout)
 
+    def test_the_step_timeline_breaks_each_step_down_per_member(self):
+        tool = os.path.join(ROOT, "tests", "benchmark", "whole",
+                            "step_timeline.py")
+        done = subprocess.run(
+            [sys.executable, tool, self.run_dir, "--warmup", "0",
+             "--slowest", "3"], stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE, text=True, timeout=60)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        # The same steps and the same slowest one, from the events here.
+        step_us, action_us, answers = {}, {}, {}
+        for e in self.events:
+            m = e.message
+            if e.channel == "HBF_STEP" and m.needs_action:
+                step_us.setdefault(m.step, m.utime)
+            elif e.channel == "HBF_ACTION":
+                action_us.setdefault(m.step, m.utime)
+            elif e.channel.startswith("HBF_PROPOSAL_"):
+                answers.setdefault(m.step, set()).add(m.member)
+        full = [s for s in step_us
+                if s in action_us and len(answers.get(s, ())) == 4]
+        self.assertGreater(len(full), 400)
+        self.assertIn("%d steps after the 0-step warm-up, 4 members"
+                      % len(full), done.stdout)
+        slowest = max(full, key=lambda s: (action_us[s] - step_us[s], -s))
+        lines = [l for l in done.stdout.splitlines()
+                 if l.startswith("  step ")]
+        self.assertEqual(len(lines), 3, done.stdout)
+        head, members = lines[0].split("|")
+        self.assertEqual(head.split()[1], "%d:" % slowest)
+        self.assertAlmostEqual(float(head.split()[2]),
+                               (action_us[slowest] - step_us[slowest]) / 1000,
+                               delta=0.001)
+        self.assertEqual(sorted(int(x.split(":")[0]) for x in members.split()),
+                         [0, 1, 2, 3])
+        # A folder without a log is refused, saying what is missing.
+        done = subprocess.run([sys.executable, tool, self.tmp, "--warmup",
+                               "0"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True, timeout=60)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("run.lcmlog (record the run with run_local.sh --log)",
+                      done.stderr)
+
 
 if __name__ == "__main__":
     unittest.main()

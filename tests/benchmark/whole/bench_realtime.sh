@@ -14,27 +14,32 @@
 # member and the mean), against the targets (p99 lateness < 0.5 ms, p99
 # latency < 3 ms, misses < 0.1 % of steps, share >= 95 %; in the overload
 # case the share is expected to fall). Then where the CPU went, per process
-# and scheduling policy (tests/benchmark/whole/thread_use.py).
+# and scheduling policy (tests/benchmark/whole/thread_use.py). With
+# --timeline each run is also recorded (hbf-logger, one more process on the
+# machine) and taken apart step by step (step_timeline.py: when each member
+# received the step and answered, and the slowest 1 % of the steps).
 #
 #   tests/benchmark/whole/bench_realtime.sh [--steps N] [--build-dir DIR]
-#                                           [--only 1|2|3|4]
+#                                           [--only 1|2|3|4] [--timeline]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
 build="${HBF_BUILD_DIR:-$root/build}"
 steps=3000
 only=""
+timeline=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift ;;
     --build-dir) build=$2; shift ;;
     --only) only=$2; shift ;;
+    --timeline) timeline=1 ;;
     -h|--help) awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0 ;;
     *) echo "bench_realtime.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
 done
 if [ -z "${HBF_IN_NETNS:-}" ]; then
-  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --build-dir "$build" ${only:+--only "$only"}
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --build-dir "$build" ${only:+--only "$only"} ${timeline:+--timeline}
 fi
 export HBF_BUILD_DIR=$build
 out=$(mktemp -d)
@@ -93,7 +98,7 @@ run_case() {
   "$root/launch_scripts/run_local.sh" "$config" --run.mode realtime \
     --run.time_scale "$scale" --run.steps $((warmup + steps)) \
     --run.test_interval 0 --run.out "$out/$name" --run.progress false \
-    "$@" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
+    ${timeline:+--log} "$@" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
   wait "$watcher" || true
   grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
@@ -102,6 +107,11 @@ run_case() {
   figures "$out/$name" "$warmup"
   echo "thread use (CPU time, run-queue wait and context switches per step):"
   sed 's/^/  /' "$out/$name.threads"
+  if [ -n "$timeline" ]; then
+    echo "step timeline:"
+    python3 "$root/tests/benchmark/whole/step_timeline.py" "$out/$name" \
+      --warmup "$warmup" | sed 's/^/  /' || true
+  fi
 }
 
 case "$only" in ""|1) run_case pendulum_good "$root/configs/pendulum/good.ini" 1 ;; esac
