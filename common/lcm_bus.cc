@@ -61,7 +61,7 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
 LcmBus::~LcmBus() = default;
 
 void LcmBus::SetRunKey(const RunKey& key) {
-  std::lock_guard<std::mutex> lock(publish_mutex_);
+  std::lock_guard<PiMutex> lock(publish_mutex_);
   signer_ = std::make_unique<MessageSigner>(key, RandomSenderId());
   verifier_ = std::make_unique<MessageVerifier>(key);
 }
@@ -91,7 +91,7 @@ bool LcmBus::PublishRaw(const std::string& channel, const uint8_t* data,
                         int size) {
   // LCM's udpm publish is thread-safe, tcpq's is not: serialise here (and
   // so errno is this call's, and sequences go out in their order).
-  std::lock_guard<std::mutex> lock(publish_mutex_);
+  std::lock_guard<PiMutex> lock(publish_mutex_);
   std::vector<uint8_t> signed_bytes;
   if (signer_) {
     signed_bytes.reserve(static_cast<size_t>(size) + kAuthTrailerBytes);

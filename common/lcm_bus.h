@@ -17,6 +17,7 @@
 #include "common/key_file.h"
 #include "common/lcm_url.h"
 #include "common/message_auth.h"
+#include "common/pi_mutex.h"
 #include "common/wire_check.h"
 #include "hbf/wire_rules.hpp"
 
@@ -333,7 +334,10 @@ class LcmBus {
   bool verified_ok_ = false;                   // its outcome
   int64_t verified_size_ = 0;                  // its size without the trailer
   std::atomic<int64_t> run_filter_{0};
-  std::mutex publish_mutex_;
+  // With priority inheritance: a real-time thread's publish must not wait
+  // for a normal-priority thread of the process (a learner's heartbeat)
+  // that was preempted while publishing.
+  PiMutex publish_mutex_;
   BusCounters counters_;
 };
 

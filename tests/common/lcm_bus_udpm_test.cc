@@ -1,8 +1,11 @@
 // Tests common/lcm_bus.cc over real UDP multicast, inside the private network
 // namespace the test runs in (hbf_test NETNS).
+#include <pthread.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <set>
@@ -192,6 +195,78 @@ TEST(LcmBusUdpmTest, HandlerExceptionReachesTheCallerWithoutAbortingLcm) {
   }
   EXPECT_EQ(thrown, 1);
   EXPECT_EQ(handled, (std::vector<int64_t>{1, 2, 3, 4}));
+}
+
+// Runs the calling thread on CPU 0 under `policy` at `priority`; false
+// when the scheduler refuses (no root or CAP_SYS_NICE).
+bool ScheduleOnCpu0(int policy, int priority) {
+  cpu_set_t cpu;
+  CPU_ZERO(&cpu);
+  CPU_SET(0, &cpu);
+  if (pthread_setaffinity_np(pthread_self(), sizeof(cpu), &cpu) != 0) {
+    return false;
+  }
+  sched_param param{};
+  param.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), policy, &param) == 0;
+}
+
+// A learner's acting thread (SCHED_FIFO) and its heartbeat thread (normal
+// priority) publish through one bus. If the low thread is preempted while
+// it holds the bus's publish lock, the control thread must not wait for it
+// behind whatever else wants the CPU (priority inversion): in real-time
+// runs that held a proposal back by 2 to 8 ms now and then. Here on one
+// CPU: a SCHED_IDLE thread publishes large signed messages without pause
+// (it holds the lock nearly all the time), a normal-priority thread spins
+// for 300 ms, and a SCHED_FIFO 20 thread publishes one small message
+// meanwhile. With a plain mutex it waited 226 to 291 ms.
+TEST(LcmBusUdpmTest, APublishOfAControlThreadNeverWaitsBehindAPreemptedOne) {
+  LcmBus bus(kUrl);
+  RunKey key{};
+  for (size_t i = 0; i < key.size(); ++i) key[i] = static_cast<uint8_t>(7 * i);
+  bus.SetRunKey(key);  // signing 60 KB keeps the lock held for longer
+  const std::vector<uint8_t> large(60000, 0x5a);
+  const std::vector<uint8_t> small(64, 0x33);
+  std::atomic<bool> refused{false}, stop{false}, spinning{false};
+  std::atomic<int> published{0};
+  std::thread low([&] {
+    if (!ScheduleOnCpu0(SCHED_IDLE, 0)) refused = true;
+    while (!stop && !refused) {
+      // A full send buffer may refuse one now and then: no matter here.
+      bus.PublishRaw("HBF_TEST_LARGE", large.data(),
+                     static_cast<int>(large.size()));
+      published++;
+    }
+  });
+  while (published < 20 && !refused) std::this_thread::yield();
+  std::thread middle([&] {
+    if (!ScheduleOnCpu0(SCHED_OTHER, 0)) refused = true;
+    spinning = true;
+    const int64_t until = MonotonicMicros() + 300'000;
+    while (MonotonicMicros() < until) {
+    }
+  });
+  while (!spinning && !refused) std::this_thread::yield();
+  int64_t waited = -1;
+  std::thread high([&] {
+    // The spinning thread has had CPU 0 for 5 ms: the low one is stopped
+    // where it was, in the middle of a publish most likely.
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!ScheduleOnCpu0(SCHED_FIFO, 20)) refused = true;
+    const int64_t start = MonotonicMicros();
+    ASSERT_TRUE(bus.PublishRaw("HBF_TEST_SMALL", small.data(),
+                               static_cast<int>(small.size())));
+    waited = MonotonicMicros() - start;
+  });
+  high.join();
+  middle.join();
+  stop = true;
+  low.join();
+  if (refused) GTEST_SKIP() << "real-time priorities refused (needs root)";
+  // Lifted to FIFO 20, the low thread ends its publish (well under a
+  // millisecond) and lets go; without that it would wait for the 300 ms.
+  EXPECT_LT(waited, 50'000)
+      << "the control thread's publish waited " << waited << " us";
 }
 
 }  // namespace
