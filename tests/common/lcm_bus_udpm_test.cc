@@ -21,6 +21,7 @@
 #include "common/lcm_bus.h"
 #include "hbf/proposal_t.hpp"
 #include "tests/common/raw_datagram.h"
+#include "tests/common/schedule_on_cpu0.h"
 
 namespace hbf {
 namespace {
@@ -197,20 +198,6 @@ TEST(LcmBusUdpmTest, HandlerExceptionReachesTheCallerWithoutAbortingLcm) {
   EXPECT_EQ(handled, (std::vector<int64_t>{1, 2, 3, 4}));
 }
 
-// Runs the calling thread on CPU 0 under `policy` at `priority`; false
-// when the scheduler refuses (no root or CAP_SYS_NICE).
-bool ScheduleOnCpu0(int policy, int priority) {
-  cpu_set_t cpu;
-  CPU_ZERO(&cpu);
-  CPU_SET(0, &cpu);
-  if (pthread_setaffinity_np(pthread_self(), sizeof(cpu), &cpu) != 0) {
-    return false;
-  }
-  sched_param param{};
-  param.sched_priority = priority;
-  return pthread_setschedparam(pthread_self(), policy, &param) == 0;
-}
-
 // A learner's acting thread (SCHED_FIFO) and its heartbeat thread (normal
 // priority) publish through one bus. If the low thread is preempted while
 // it holds the bus's publish lock, the control thread must not wait for it
@@ -230,7 +217,7 @@ TEST(LcmBusUdpmTest, APublishOfAControlThreadNeverWaitsBehindAPreemptedOne) {
   std::atomic<bool> refused{false}, stop{false}, spinning{false};
   std::atomic<int> published{0};
   std::thread low([&] {
-    if (!ScheduleOnCpu0(SCHED_IDLE, 0)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_IDLE, 0)) refused = true;
     while (!stop && !refused) {
       // A full send buffer may refuse one now and then: no matter here.
       bus.PublishRaw("HBF_TEST_LARGE", large.data(),
@@ -240,7 +227,7 @@ TEST(LcmBusUdpmTest, APublishOfAControlThreadNeverWaitsBehindAPreemptedOne) {
   });
   while (published < 20 && !refused) std::this_thread::yield();
   std::thread middle([&] {
-    if (!ScheduleOnCpu0(SCHED_OTHER, 0)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_OTHER, 0)) refused = true;
     spinning = true;
     const int64_t until = MonotonicMicros() + 300'000;
     while (MonotonicMicros() < until) {
@@ -252,7 +239,7 @@ TEST(LcmBusUdpmTest, APublishOfAControlThreadNeverWaitsBehindAPreemptedOne) {
     // The spinning thread has had CPU 0 for 5 ms: the low one is stopped
     // where it was, in the middle of a publish most likely.
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (!ScheduleOnCpu0(SCHED_FIFO, 20)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_FIFO, 20)) refused = true;
     const int64_t start = MonotonicMicros();
     ASSERT_TRUE(bus.PublishRaw("HBF_TEST_SMALL", small.data(),
                                static_cast<int>(small.size())));

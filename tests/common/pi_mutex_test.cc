@@ -12,23 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "common/clock.h"
+#include "tests/common/schedule_on_cpu0.h"
 
 namespace hbf {
 namespace {
-
-// Runs the calling thread on CPU 0 under `policy` at `priority`; false
-// when the scheduler refuses (no root or CAP_SYS_NICE).
-bool Schedule(int policy, int priority) {
-  cpu_set_t cpu;
-  CPU_ZERO(&cpu);
-  CPU_SET(0, &cpu);
-  if (pthread_setaffinity_np(pthread_self(), sizeof(cpu), &cpu) != 0) {
-    return false;
-  }
-  sched_param param{};
-  param.sched_priority = priority;
-  return pthread_setschedparam(pthread_self(), policy, &param) == 0;
-}
 
 void Spin(int64_t us) {
   const int64_t until = MonotonicMicros() + us;
@@ -47,7 +34,7 @@ int64_t WaitOfTheHighThread() {
   std::atomic<bool> refused{false};
   int64_t waited = 0;
   std::thread low([&] {
-    if (!Schedule(SCHED_IDLE, 0)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_IDLE, 0)) refused = true;
     std::lock_guard<Mutex> lock(mutex);
     stage = 1;
     // 100 ms of CPU, counted in this thread's own CPU time.
@@ -57,13 +44,13 @@ int64_t WaitOfTheHighThread() {
   });
   while (stage < 1 && !refused) std::this_thread::yield();
   std::thread middle([&] {
-    if (!Schedule(SCHED_FIFO, 10)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_FIFO, 10)) refused = true;
     stage = 2;
     Spin(1'500'000);
   });
   while (stage < 2 && !refused) std::this_thread::yield();
   std::thread high([&] {
-    if (!Schedule(SCHED_FIFO, 20)) refused = true;
+    if (!testing::ScheduleOnCpu0(SCHED_FIFO, 20)) refused = true;
     const int64_t start = MonotonicMicros();
     std::lock_guard<Mutex> lock(mutex);
     waited = MonotonicMicros() - start;
