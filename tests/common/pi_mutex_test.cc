@@ -89,10 +89,13 @@ TEST(PiMutexTest, AnIdleHolderIsLiftedToTheWaitersPriority) {
   // The holder inherits FIFO 20, finishes its 100 ms and lets go.
   EXPECT_LT(pi, 500'000);
   // The same with a plain mutex: the holder waits behind the spinning
-  // FIFO 10 thread (it runs only in the 5 % the kernel keeps from real-time
-  // threads), which is what the control threads must never do.
+  // FIFO 10 thread, which is what the control threads must never do. It
+  // runs only in what the kernel keeps from real-time threads for the
+  // others (5 % by RT throttling; kernels with a fair server have given it
+  // more: its 100 ms took 0.79 s in one CI run, 1.35 s here), so the wait
+  // is several times the priority-inheriting one, not a fixed figure.
   const int64_t plain = WaitOfTheHighThread<std::mutex>();
-  EXPECT_GT(plain, 800'000);
+  EXPECT_GT(plain, 3 * pi);
   std::printf(
       "wait of the high thread: %lld us with priority inheritance, "
       "%lld us without\n",
