@@ -131,7 +131,7 @@ class LcmBus {
   /// are dispatched before anything LCM holds. Falls back to Subscribe()
   /// (direct_receive_status() says why) for a regular expression the
   /// kernel filter cannot express, a bus that is not udpm, a socket that
-  /// cannot be opened, HBF_KERNEL_FILTER=0 and HBF_DIRECT_RECEIVE=0.
+  /// cannot be opened, HBF_KERNEL_FILTER=0 or HBF_DIRECT_RECEIVE=0.
   template <class Msg>
   void SubscribeDirect(
       const std::string& channel_regex,

@@ -107,10 +107,7 @@ class DirectReceiveTest : public ::testing::Test {
     unsetenv("HBF_DIRECT_RECEIVE");
     unsetenv("HBF_KERNEL_FILTER");
   }
-  void TearDown() override {
-    unsetenv("HBF_DIRECT_RECEIVE");
-    unsetenv("HBF_KERNEL_FILTER");
-  }
+  void TearDown() override { SetUp(); }
 };
 
 // A step on the direct socket, the run's end through LCM, from one
@@ -268,7 +265,7 @@ TEST_F(DirectReceiveTest, SwitchedOffByTheEnvironment) {
   setenv("HBF_DIRECT_RECEIVE", "0", 1);
   ExpectDeliveredThroughLcm(kStepChannel,
                             "direct receive: off (HBF_DIRECT_RECEIVE=0)");
-  setenv("HBF_DIRECT_RECEIVE", "1", 1);  // on, as without the variable
+  unsetenv("HBF_DIRECT_RECEIVE");
   setenv("HBF_KERNEL_FILTER", "0", 1);
   ExpectDeliveredThroughLcm(kStepChannel,
                             "direct receive: off (HBF_KERNEL_FILTER=0)");

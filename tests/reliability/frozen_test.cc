@@ -21,7 +21,7 @@ TEST(FrozenTest, AFrozenArbiterCountsNoLiveMemberMissing) {
   const std::string dir = FreshDir("frozen_arbiter");
   const std::string run = dir + "/run";
   // 12000 steps: the run must outlast the four freezes (7.2 s) with
-  // direct receive too, where 8000 steps ran in under 3 s of their own; with
+  // direct receive too, where 8000 steps ran in about 3 s of their own; with
   // 2500 the run ended before the last freeze.
   Background script(
       LaunchLocal() + SmallRun(4, 12000, 7881, 7881) + " --run.out " + run,

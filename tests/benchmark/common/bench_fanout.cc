@@ -17,76 +17,31 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "common/channel_filter.h"
+#include "common/direct_receiver.h"
 #include "common/number_parse.h"
+#include "tests/common/raw_datagram.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kGroup = "239.255.76.67";
 constexpr int kPort = 7693;
+constexpr const char* kUrl = "udpm://239.255.76.67:7693?ttl=0";
 
 [[noreturn]] void Die(const std::string& what) {
   std::fprintf(stderr, "bench_fanout: %s: %s\n", what.c_str(),
                std::strerror(errno));
   std::exit(1);
-}
-
-sockaddr_in GroupAddress() {
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(kPort);
-  inet_pton(AF_INET, kGroup, &addr.sin_addr);
-  return addr;
-}
-
-// A socket joined to the group on the port, as LCM's and hbf's direct
-// receive sockets are, whose kernel filter takes only a channel that is
-// never sent.
-int OpenListener() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) Die("socket");
-  const int one = 1;
-  if (setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one)) != 0) {
-    Die("SO_REUSEADDR");
-  }
-  sockaddr_in bind_addr{};
-  bind_addr.sin_family = AF_INET;
-  bind_addr.sin_port = htons(kPort);
-  bind_addr.sin_addr.s_addr = htonl(INADDR_ANY);
-  if (bind(fd, reinterpret_cast<sockaddr*>(&bind_addr), sizeof(bind_addr)) !=
-      0) {
-    Die("bind");
-  }
-  ip_mreq mreq{};
-  inet_pton(AF_INET, kGroup, &mreq.imr_multiaddr);
-  mreq.imr_interface.s_addr = htonl(INADDR_ANY);
-  if (setsockopt(fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof(mreq)) != 0) {
-    Die("IP_ADD_MEMBERSHIP (is there a multicast route?)");
-  }
-  const auto program = hbf::BuildChannelFilter({{"HBF_NEVER_SENT", false}},
-                                               hbf::OtherDatagrams::kDrop);
-  if (!hbf::AttachSocketFilter(fd, program)) Die("SO_ATTACH_FILTER");
-  return fd;
-}
-
-// A short LCM message (LCM 1.3.1's "LC02" header: magic, sequence number,
-// the channel's name and its NUL, then the payload) on `channel`.
-std::vector<uint8_t> ShortMessage(const std::string& channel, int bytes) {
-  std::vector<uint8_t> datagram = {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 0};
-  datagram.insert(datagram.end(), channel.begin(), channel.end());
-  datagram.push_back(0);
-  datagram.resize(datagram.size() + static_cast<size_t>(bytes), 0x5a);
-  return datagram;
 }
 
 double Quantile(const std::vector<double>& sorted, double q) {
@@ -117,24 +72,41 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // hbf's own direct-receive socket (joined to the group, bound to the
+  // port, with its kernel filter), taking a channel that is never sent.
+  const auto open_listener = [] {
+    std::string why;
+    auto listener =
+        hbf::DirectReceiver::Open(kUrl, {{"HBF_NEVER_SENT", false}}, 0, &why);
+    if (!listener) {
+      std::fprintf(stderr, "bench_fanout: %s (is there a multicast route?)\n",
+                   why.c_str());
+      std::exit(1);
+    }
+    return listener;
+  };
   const int sender = socket(AF_INET, SOCK_DGRAM, 0);
   if (sender < 0) Die("socket");
   const unsigned char ttl = 0, loop = 1;
   setsockopt(sender, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
   setsockopt(sender, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof(loop));
-  const sockaddr_in group = GroupAddress();
-  const std::vector<uint8_t> datagram =
-      ShortMessage("HBF_PROPOSAL_03", static_cast<int>(bytes));
+  sockaddr_in group{};
+  group.sin_family = AF_INET;
+  group.sin_port = htons(kPort);
+  inet_pton(AF_INET, "239.255.76.67", &group.sin_addr);
+  const std::vector<uint8_t> datagram = hbf::ShortLcmDatagram(
+      "HBF_PROPOSAL_03",
+      std::vector<uint8_t>(static_cast<size_t>(bytes), 0x5a));
 
   std::printf(
       "one send of a %zu-byte datagram, K listening sockets that "
       "drop it in their filters (%lld sends each)\n",
       datagram.size(), static_cast<long long>(sends));
   std::printf("%6s %10s %10s %10s\n", "K", "p50 us", "p99 us", "mean us");
-  std::vector<int> listeners;
+  std::vector<std::unique_ptr<hbf::DirectReceiver>> listeners;
   for (const int k : {0, 1, 4, 16, 37, 64}) {
     while (static_cast<int>(listeners.size()) < k) {
-      listeners.push_back(OpenListener());
+      listeners.push_back(open_listener());
     }
     std::vector<double> us;
     us.reserve(static_cast<size_t>(sends));
@@ -155,7 +127,6 @@ int main(int argc, char** argv) {
     std::printf("%6d %10.2f %10.2f %10.2f\n", k, Quantile(us, 0.5),
                 Quantile(us, 0.99), sum / static_cast<double>(us.size()));
   }
-  for (const int fd : listeners) close(fd);
   close(sender);
   return 0;
 }

@@ -123,6 +123,8 @@ def main():
           "step was published)" % (len(steps), warmup, members))
     print("%-26s %7s %7s %7s %7s" % ("", "p50", "p90", "p99", "max"))
     for name, values in rows:
+        if not values:  # no gaps in a one-member run
+            continue
         print("%-26s %7.3f %7.3f %7.3f %7.3f" % (
             name, percentile(values, 0.5), percentile(values, 0.9),
             percentile(values, 0.99), max(values)))
