@@ -441,8 +441,7 @@ int ArbiterProcess::Impl::Run() {
             gathering_->DeadlineUs() - MonotonicMicros(), 0, wait_us);
       }
       bus_->HandleTimeoutUs(wait_us);
-      while (bus_->HandleTimeout(0) > 0) {
-      }
+      bus_->HandlePending();
     } catch (const std::runtime_error& e) {
       // A handler's file error (arbiter.csv on a full disk) or the bus.
       outcome = Outcome::Failed(e.what());

@@ -230,13 +230,7 @@ int LcmBus::HandleDirect() {
 }
 
 int LcmBus::HandleTimeout(int timeout_ms) {
-  if (direct_) {
-    // What is on the direct socket first: on one host a sender's datagrams
-    // then reach the handlers in the order it sent them (a step before the
-    // run's end).
-    if (HandleDirect() > 0) return 1;
-    if (timeout_ms > 0) return HandleTimeoutUs(int64_t{timeout_ms} * 1000);
-  }
+  if (direct_) return HandleTimeoutUs(int64_t{timeout_ms} * 1000);
   return HandleLcm(timeout_ms);
 }
 
@@ -257,9 +251,16 @@ int LcmBus::HandleLcm(int timeout_ms) {
   return status > 0 ? 1 : 0;
 }
 
-int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
+int LcmBus::PollSockets(int64_t timeout_us, bool* direct_ready,
+                        bool* lcm_ready) {
+  if (lcm_fileno_ < 0) {
+    // LCM 1.3.1's udpm getFileno() takes a lock and sets up its receive
+    // side on every call; the descriptor never changes once it has one.
+    lcm_fileno_ = lcm_->getFileno();
+    if (lcm_fileno_ < 0) throw std::runtime_error("LCM has no file on " + url_);
+  }
   pollfd fds[2] = {};
-  fds[0].fd = lcm_->getFileno();
+  fds[0].fd = lcm_fileno_;
   fds[0].events = POLLIN;
   const nfds_t count = direct_ ? 2 : 1;
   if (direct_) {
@@ -276,15 +277,45 @@ int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
     if (errno == EINTR) return 0;  // a signal: the caller checks for a stop
     throw std::runtime_error("LCM receive failed on " + url_);
   }
-  if (ready == 0) return 0;
-  if (direct_ && fds[1].revents != 0 && HandleDirect() > 0) return 1;
-  return fds[0].revents != 0 ? HandleLcm(0) : 0;
+  *lcm_ready = fds[0].revents != 0;
+  *direct_ready = direct_ && fds[1].revents != 0;
+  return ready;
+}
+
+int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
+  // One wait for both sockets, ended at once by a datagram already pending
+  // (no read ahead of it: on a virtual machine every system call of a
+  // member's step is paid 16 times a step). The direct socket first: on
+  // one host a sender's datagrams then reach the handlers in the order it
+  // sent them (a step before the run's end, which is in LCM's queue only
+  // after LCM's thread has read it, when the step is already in the direct
+  // socket's).
+  bool direct_ready = false;
+  bool lcm_ready = false;
+  if (PollSockets(timeout_us, &direct_ready, &lcm_ready) == 0) return 0;
+  if (direct_ready && HandleDirect() > 0) return 1;
+  return lcm_ready ? HandleLcm(0) : 0;
 }
 
 int LcmBus::HandlePending() {
   int handled = 0;
+  if (!direct_) {
+    while (HandleLcm(0) > 0) handled++;
+    return handled;
+  }
+  // One poll says whether anything is pending at all (the common case of a
+  // learner after its step: nothing, one system call); the direct socket is
+  // then read until it is empty before LCM's is looked at again.
   while (true) {
-    const int n = HandleTimeout(0);
+    bool direct_ready = false;
+    bool lcm_ready = false;
+    if (PollSockets(0, &direct_ready, &lcm_ready) == 0) break;
+    int n = 0;
+    if (direct_ready) {
+      while (HandleDirect() > 0) n++;
+    } else if (lcm_ready) {
+      n = HandleLcm(0);
+    }
     if (n == 0) break;
     handled += n;
   }

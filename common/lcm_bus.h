@@ -216,6 +216,11 @@ class LcmBus {
   // LCM's dispatch of one message (HandleTimeout() without direct receive).
   int HandleLcm(int timeout_ms);
 
+  // Waits at most `timeout_us` for LCM's queue or the direct socket to have
+  // something: the number of them that have (0 on timeout or a signal),
+  // which in `*direct_ready` and `*lcm_ready`.
+  int PollSockets(int64_t timeout_us, bool* direct_ready, bool* lcm_ready);
+
   // Dispatches one datagram of the direct socket if one is pending: 1 when
   // one was (a message, or a malformed datagram counted), else 0.
   int HandleDirect();
@@ -315,6 +320,7 @@ class LcmBus {
   // (not udpm, HBF_KERNEL_FILTER=0, or a subscription it cannot express).
   int filter_port_ = -1;
   int receive_fd_ = -1;  // LCM's udpm receive socket, once found
+  int lcm_fileno_ = -1;  // what LCM's getFileno() gave, once asked
   bool kernel_filter_active_ = false;
   std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;

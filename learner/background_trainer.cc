@@ -1,5 +1,7 @@
 #include "learner/background_trainer.h"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <utility>
 
@@ -76,6 +78,8 @@ void BackgroundTrainer::PublishReport(int64_t dropped_updates) {
 }
 
 void BackgroundTrainer::Loop(bool background_priority) {
+  // Named for top -H, perf and the scheduler's traces.
+  pthread_setname_np(pthread_self(), "hbf-train");
   const std::string priority = background_priority ? MakeThreadBackground().what
                                                    : MakeThreadNormal().what;
   {

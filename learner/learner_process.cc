@@ -1,5 +1,6 @@
 #include "learner/learner_process.h"
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -352,6 +353,7 @@ void LearnerProcess::Impl::UpdateSnapshot() {
 }
 
 void LearnerProcess::Impl::HeartbeatLoop() {
+  pthread_setname_np(pthread_self(), "hbf-heartbeat");
   // Started by a real-time acting thread: the heartbeat is no control work.
   if (trainer_) MakeThreadNormal();
   const auto period = std::chrono::microseconds(

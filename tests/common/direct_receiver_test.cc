@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -147,6 +148,47 @@ TEST_F(DirectReceiveTest, EveryMessageOnceInTheOrderSent) {
   receiver.HandlePending();
   EXPECT_EQ(steps.size(), static_cast<size_t>(kSteps)) << "a step twice";
   EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
+}
+
+// HandlePending() takes everything already there from both sockets, the
+// direct one's first, and returns how many it dispatched; HandleTimeoutUs()
+// one at a time, the direct one's first.
+TEST_F(DirectReceiveTest, PendingMessagesOfBothSocketsAreAllDispatched) {
+  LcmBus receiver(kUrl);
+  std::vector<std::string> order;
+  receiver.SubscribeDirect<step_t>(
+      kStepChannel,
+      [&](const step_t&, const std::string&) { order.push_back("step"); });
+  receiver.Subscribe<run_end_t>(
+      kRunEndChannel,
+      [&](const run_end_t&, const std::string&) { order.push_back("end"); });
+  ASSERT_TRUE(receiver.direct_receive_active());
+  EXPECT_EQ(receiver.HandlePending(), 0);
+  LcmBus publisher(kUrl);
+  run_end_t end{};
+  end.run_id = 1;
+  end.reason = "a test";
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(publisher.Publish(kRunEndChannel, end));
+    ASSERT_TRUE(publisher.Publish(kStepChannel, Step(i)));
+  }
+  // Loopback delivers in the sender's call; LCM's thread queues the ends
+  // in microseconds.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(receiver.HandlePending(), 6);
+  EXPECT_EQ(order, (std::vector<std::string>{"step", "step", "step", "end",
+                                             "end", "end"}));
+  EXPECT_EQ(receiver.HandlePending(), 0);
+  EXPECT_EQ(receiver.HandleTimeoutUs(1000), 0);
+
+  order.clear();
+  ASSERT_TRUE(publisher.Publish(kRunEndChannel, end));
+  ASSERT_TRUE(publisher.Publish(kStepChannel, Step(3)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(receiver.HandleTimeoutUs(0), 1);
+  EXPECT_EQ(receiver.HandleTimeout(0), 1);
+  EXPECT_EQ(receiver.HandleTimeout(0), 0);
+  EXPECT_EQ(order, (std::vector<std::string>{"step", "end"}));
 }
 
 TEST_F(DirectReceiveTest, TwoBusesOfAProcessEachGetEveryMessage) {
