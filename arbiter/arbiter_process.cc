@@ -421,8 +421,10 @@ int ArbiterProcess::Impl::Run() {
   if (!joined_) return kExitStopped;
   Subscribe();
   if (run_.config.realtime) {
-    std::fprintf(stderr, "[arbiter] %s\n",
-                 bus_->direct_receive_status().c_str());
+    std::fprintf(
+        stderr, "[arbiter] %s\n",
+        ConfigureRealtimeReceive(bus_.get(), run_.config.realtime_priority)
+            .c_str());
   }
   watcher_->Heard();
   PublishStatus(true);
@@ -439,8 +441,12 @@ int ArbiterProcess::Impl::Run() {
       if (gathering_->pending() && run_.config.realtime) {
         wait_us = std::clamp<int64_t>(
             gathering_->DeadlineUs() - MonotonicMicros(), 0, wait_us);
+        // Only a proposal wakes it within a step; what LCM has meanwhile
+        // is taken with the next proposal or after the decision.
+        bus_->HandleControlTimeoutUs(wait_us);
+      } else {
+        bus_->HandleTimeoutUs(wait_us);
       }
-      bus_->HandleTimeoutUs(wait_us);
       bus_->HandlePending();
     } catch (const std::runtime_error& e) {
       // A handler's file error (arbiter.csv on a full disk) or the bus.

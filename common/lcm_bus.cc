@@ -15,6 +15,7 @@
 
 #include "common/clock.h"
 #include "common/run_key_policy.h"
+#include "common/thread_priority.h"
 
 namespace hbf {
 
@@ -125,16 +126,30 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
   // appears then, bound to the run's port, is this bus's. Buses of one
   // process take their first subscription one at a time, so a second bus
   // cannot be mistaken for this one.
+  // Its receive thread starts then too, found the same way (a thread that
+  // some other code starts meanwhile leaves it unknown).
   std::unique_lock<std::mutex> lock(SocketOpeningMutex(), std::defer_lock);
   std::vector<int> before;
-  if (wanted && first) {
+  std::vector<pid_t> threads_before;
+  if (first) {
     lock.lock();
-    before = UdpSocketsBoundTo(filter_port_);
+    threads_before = ProcessThreads();
+    if (wanted) before = UdpSocketsBoundTo(filter_port_);
   }
   lcm::Subscription* raw =
       lcm_->subscribe(channel_regex, &SubscriptionBase::Dispatch, sub.get());
   raw->setQueueCapacity(0);  // unbounded: never drop silently
   subscriptions_.push_back(std::move(sub));
+  if (first) {
+    std::vector<pid_t> started;
+    for (const pid_t tid : ProcessThreads()) {
+      if (std::find(threads_before.begin(), threads_before.end(), tid) ==
+          threads_before.end()) {
+        started.push_back(tid);
+      }
+    }
+    if (started.size() == 1) receive_thread_ = started[0];
+  }
   if (wanted && first) {
     std::vector<int> opened;
     for (const int fd : UdpSocketsBoundTo(filter_port_)) {
@@ -143,8 +158,8 @@ void LcmBus::AddSubscription(const std::string& channel_regex,
       }
     }
     if (opened.size() == 1) receive_fd_ = opened[0];
-    lock.unlock();
   }
+  if (lock.owns_lock()) lock.unlock();
   if (!wanted || receive_fd_ < 0) return;
   const std::optional<ChannelMatch> match = ChannelMatchOf(channel_regex);
   if (!match || (match->prefix && match->literal.empty())) {
@@ -251,8 +266,8 @@ int LcmBus::HandleLcm(int timeout_ms) {
   return status > 0 ? 1 : 0;
 }
 
-int LcmBus::PollSockets(int64_t timeout_us, bool* direct_ready,
-                        bool* lcm_ready) {
+int LcmBus::PollSockets(int64_t timeout_us, bool direct_only,
+                        bool* direct_ready, bool* lcm_ready) {
   if (lcm_fileno_ < 0) {
     // LCM 1.3.1's udpm getFileno() takes a lock and sets up its receive
     // side on every call; the descriptor never changes once it has one.
@@ -260,7 +275,7 @@ int LcmBus::PollSockets(int64_t timeout_us, bool* direct_ready,
     if (lcm_fileno_ < 0) throw std::runtime_error("LCM has no file on " + url_);
   }
   pollfd fds[2] = {};
-  fds[0].fd = lcm_fileno_;
+  fds[0].fd = direct_only ? -1 : lcm_fileno_;  // poll skips a negative fd
   fds[0].events = POLLIN;
   const nfds_t count = direct_ ? 2 : 1;
   if (direct_) {
@@ -292,9 +307,19 @@ int LcmBus::HandleTimeoutUs(int64_t timeout_us) {
   // socket's).
   bool direct_ready = false;
   bool lcm_ready = false;
-  if (PollSockets(timeout_us, &direct_ready, &lcm_ready) == 0) return 0;
+  if (PollSockets(timeout_us, false, &direct_ready, &lcm_ready) == 0) {
+    return 0;
+  }
   if (direct_ready && HandleDirect() > 0) return 1;
   return lcm_ready ? HandleLcm(0) : 0;
+}
+
+int LcmBus::HandleControlTimeoutUs(int64_t timeout_us) {
+  if (!direct_) return HandleTimeoutUs(timeout_us);
+  bool direct_ready = false;
+  bool lcm_ready = false;
+  if (PollSockets(timeout_us, true, &direct_ready, &lcm_ready) == 0) return 0;
+  return direct_ready ? HandleDirect() : 0;
 }
 
 int LcmBus::HandlePending() {
@@ -309,7 +334,7 @@ int LcmBus::HandlePending() {
   while (true) {
     bool direct_ready = false;
     bool lcm_ready = false;
-    if (PollSockets(0, &direct_ready, &lcm_ready) == 0) break;
+    if (PollSockets(0, false, &direct_ready, &lcm_ready) == 0) break;
     int n = 0;
     if (direct_ready) {
       while (HandleDirect() > 0) n++;
@@ -320,6 +345,16 @@ int LcmBus::HandlePending() {
     handled += n;
   }
   return handled;
+}
+
+std::string ConfigureRealtimeReceive(LcmBus* bus, bool realtime_priority) {
+  std::string line = bus->direct_receive_status();
+  if (!bus->direct_receive_active() || !realtime_priority) return line;
+  if (bus->receive_thread() == 0) {
+    return line + "; LCM's receive thread not found, left real-time";
+  }
+  return line + "; LCM's receive thread (no control message passes it) " +
+         MakeThreadNormal(bus->receive_thread()).what;
 }
 
 void ConfigureRunKey(LcmBus* bus, const std::string& key_file, bool insecure,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <sys/types.h>
+
 #include <atomic>
 #include <cstdint>
 #include <exception>
@@ -164,6 +166,12 @@ class LcmBus {
   /// precision a real-time loop needs (LCM's own wait is in milliseconds).
   int HandleTimeoutUs(int64_t timeout_us);
 
+  /// As HandleTimeoutUs(), waiting for the direct subscriptions only (the
+  /// control path of a real-time step): whatever comes through LCM waits
+  /// for the next other Handle*() call instead of waking the caller within
+  /// the step. Without direct receive the same as HandleTimeoutUs().
+  int HandleControlTimeoutUs(int64_t timeout_us);
+
   /// Dispatches everything already pending without waiting (stops at, and
   /// rethrows, the first exception of a handler).
   int HandlePending();
@@ -192,6 +200,10 @@ class LcmBus {
   /// environment sets HBF_KERNEL_FILTER=0.
   bool kernel_filter_active() const { return kernel_filter_active_; }
 
+  /// The kernel's id of LCM's receive thread (LCM 1.3.1 udpm starts it at
+  /// the first Subscribe()), or 0 when there is none or it is unknown.
+  pid_t receive_thread() const { return receive_thread_; }
+
  private:
   struct SubscriptionBase;
 
@@ -216,10 +228,11 @@ class LcmBus {
   // LCM's dispatch of one message (HandleTimeout() without direct receive).
   int HandleLcm(int timeout_ms);
 
-  // Waits at most `timeout_us` for LCM's queue or the direct socket to have
-  // something: the number of them that have (0 on timeout or a signal),
-  // which in `*direct_ready` and `*lcm_ready`.
-  int PollSockets(int64_t timeout_us, bool* direct_ready, bool* lcm_ready);
+  // Waits at most `timeout_us` for LCM's queue (unless `direct_only`) or
+  // the direct socket to have something: the number of them that have (0
+  // on timeout or a signal), which in `*direct_ready` and `*lcm_ready`.
+  int PollSockets(int64_t timeout_us, bool direct_only, bool* direct_ready,
+                  bool* lcm_ready);
 
   // Dispatches one datagram of the direct socket if one is pending: 1 when
   // one was (a message, or a malformed datagram counted), else 0.
@@ -319,8 +332,9 @@ class LcmBus {
   // The port whose receive socket gets the channel filter; -1 for no filter
   // (not udpm, HBF_KERNEL_FILTER=0, or a subscription it cannot express).
   int filter_port_ = -1;
-  int receive_fd_ = -1;  // LCM's udpm receive socket, once found
-  int lcm_fileno_ = -1;  // what LCM's getFileno() gave, once asked
+  int receive_fd_ = -1;       // LCM's udpm receive socket, once found
+  int lcm_fileno_ = -1;       // what LCM's getFileno() gave, once asked
+  pid_t receive_thread_ = 0;  // LCM's receive thread, once found
   bool kernel_filter_active_ = false;
   std::vector<ChannelMatch> filter_matches_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
@@ -346,6 +360,14 @@ class LcmBus {
   PiMutex publish_mutex_;
   BusCounters counters_;
 };
+
+/// For a real-time process: where direct receive carries the control path
+/// (and `realtime_priority`, run.realtime_priority), LCM's receive thread
+/// carries none of it and goes back to normal scheduling, so that the
+/// statuses and heartbeats it reads never preempt control work. Returns
+/// the line to print: direct_receive_status(), and what was done with the
+/// receive thread.
+std::string ConfigureRealtimeReceive(LcmBus* bus, bool realtime_priority);
 
 /// Applies the run-key policy to `bus` (common/run_key_policy.h): with
 /// `key_file`, authenticates its traffic with that key; with `insecure`,

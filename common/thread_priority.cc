@@ -17,6 +17,13 @@ namespace {
 
 pid_t ThreadId() { return static_cast<pid_t>(::syscall(SYS_gettid)); }
 
+std::string Refusal(int error) {
+  return std::string("refused (") + std::strerror(error) +
+         (error == EPERM ? ": needs root or CAP_SYS_NICE" : "") + ")";
+}
+
+}  // namespace
+
 std::vector<pid_t> ProcessThreads() {
   std::vector<pid_t> tids;
   if (DIR* dir = ::opendir("/proc/self/task")) {
@@ -29,13 +36,6 @@ std::vector<pid_t> ProcessThreads() {
   if (tids.empty()) tids.push_back(ThreadId());
   return tids;
 }
-
-std::string Refusal(int error) {
-  return std::string("refused (") + std::strerror(error) +
-         (error == EPERM ? ": needs root or CAP_SYS_NICE" : "") + ")";
-}
-
-}  // namespace
 
 PriorityGrant MakeProcessRealtime(int priority) {
   sched_param param{};
@@ -74,10 +74,12 @@ PriorityGrant MakeThreadBackground() {
   return grant;
 }
 
-PriorityGrant MakeThreadNormal() {
+PriorityGrant MakeThreadNormal() { return MakeThreadNormal(ThreadId()); }
+
+PriorityGrant MakeThreadNormal(pid_t tid) {
   sched_param param{};
   PriorityGrant grant;
-  grant.granted = ::sched_setscheduler(ThreadId(), SCHED_OTHER, &param) == 0;
+  grant.granted = ::sched_setscheduler(tid, SCHED_OTHER, &param) == 0;
   grant.what = grant.granted ? "SCHED_OTHER: granted" : Refusal(errno);
   return grant;
 }

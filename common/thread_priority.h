@@ -1,6 +1,9 @@
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
+#include <vector>
 
 namespace hbf {
 
@@ -36,5 +39,13 @@ PriorityGrant MakeThreadBackground();
 /// Moves the calling thread back to normal scheduling (SCHED_OTHER, nice
 /// 0), e.g. a heartbeat thread started by a real-time thread.
 PriorityGrant MakeThreadNormal();
+
+/// The same for thread `tid` of this process, e.g. LCM's receive thread
+/// where the control path does not pass through it (LcmBus::
+/// receive_thread()).
+PriorityGrant MakeThreadNormal(pid_t tid);
+
+/// The kernel's ids of this process's threads (/proc/self/task).
+std::vector<pid_t> ProcessThreads();
 
 }  // namespace hbf

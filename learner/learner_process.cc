@@ -607,7 +607,8 @@ int LearnerProcess::Impl::Run() {
   Subscribe();
   if (config_.realtime) {
     std::fprintf(stderr, "[learner %d] %s\n", options_.member,
-                 bus_->direct_receive_status().c_str());
+                 ConfigureRealtimeReceive(bus_.get(), config_.realtime_priority)
+                     .c_str());
   }
   state_ = learner_status_t::READY;
   StartHeartbeat();

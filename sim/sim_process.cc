@@ -590,8 +590,15 @@ bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
     }
     MaybeAnnounce();
     now = MonotonicMicros();
-    bus_->HandleTimeoutUs(
-        std::min<int64_t>(until_us - now, int64_t{kPollMs} * 1000));
+    const int64_t wait_us =
+        std::min<int64_t>(until_us - now, int64_t{kPollMs} * 1000);
+    if (until_action && config_.realtime) {
+      // Within a real-time step only the final action wakes the tick
+      // thread; statuses wait the few milliseconds to the deadline.
+      bus_->HandleControlTimeoutUs(wait_us);
+    } else {
+      bus_->HandleTimeoutUs(wait_us);
+    }
   }
   return false;
 }
@@ -856,7 +863,9 @@ int SimProcess::Impl::Run() {
   }
   Subscribe();
   if (config_.realtime) {
-    std::fprintf(stderr, "[sim] %s\n", bus_->direct_receive_status().c_str());
+    std::fprintf(stderr, "[sim] %s\n",
+                 ConfigureRealtimeReceive(bus_.get(), config_.realtime_priority)
+                     .c_str());
   }
   try {
     WaitForPeers();

@@ -4,6 +4,11 @@
 // order sent, beside LCM's own subscriptions, and the ways it falls back.
 #include "common/direct_receiver.h"
 
+#include <sched.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -16,6 +21,7 @@
 #include "common/channels.h"
 #include "common/clock.h"
 #include "common/lcm_bus.h"
+#include "common/thread_priority.h"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
 #include "tests/common/raw_datagram.h"
@@ -188,6 +194,70 @@ TEST_F(DirectReceiveTest, PendingMessagesOfBothSocketsAreAllDispatched) {
   EXPECT_EQ(receiver.HandleTimeoutUs(0), 1);
   EXPECT_EQ(receiver.HandleTimeout(0), 1);
   EXPECT_EQ(receiver.HandleTimeout(0), 0);
+  EXPECT_EQ(order, (std::vector<std::string>{"step", "end"}));
+}
+
+// A real-time process's LCM receive thread carries no control message
+// once the control path is read directly: it goes back to SCHED_OTHER,
+// while the caller keeps its SCHED_FIFO.
+TEST_F(DirectReceiveTest, TheReceiveThreadOfARealtimeProcessIsLowered) {
+  std::thread process([] {
+    sched_param fifo{};
+    fifo.sched_priority = 1;
+    if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0) {
+      GTEST_SKIP() << "SCHED_FIFO refused (needs root or CAP_SYS_NICE)";
+    }
+    LcmBus bus(kUrl);
+    bus.SubscribeDirect<step_t>(kStepChannel,
+                                [](const step_t&, const std::string&) {});
+    bus.Subscribe<run_end_t>(kRunEndChannel,
+                             [](const run_end_t&, const std::string&) {});
+    const pid_t lcm_thread = bus.receive_thread();
+    ASSERT_NE(lcm_thread, 0);
+    const std::vector<pid_t> threads = ProcessThreads();
+    EXPECT_NE(std::find(threads.begin(), threads.end(), lcm_thread),
+              threads.end());
+    EXPECT_NE(lcm_thread, static_cast<pid_t>(syscall(SYS_gettid)));
+    // Started by a SCHED_FIFO thread, it was SCHED_FIFO.
+    EXPECT_EQ(sched_getscheduler(lcm_thread), SCHED_FIFO);
+    EXPECT_EQ(ConfigureRealtimeReceive(&bus, /*realtime_priority=*/false),
+              "direct receive: on (HBF_STEP)");
+    EXPECT_EQ(sched_getscheduler(lcm_thread), SCHED_FIFO);
+    EXPECT_EQ(ConfigureRealtimeReceive(&bus, true),
+              "direct receive: on (HBF_STEP); LCM's receive thread (no "
+              "control message passes it) SCHED_OTHER: granted");
+    EXPECT_EQ(sched_getscheduler(lcm_thread), SCHED_OTHER);
+    EXPECT_EQ(sched_getscheduler(0), SCHED_FIFO);
+  });
+  process.join();
+}
+
+// Within a real-time step only the control path wakes the caller: what
+// LCM has waits for the next other Handle*() call.
+TEST_F(DirectReceiveTest, AControlWaitIsEndedByTheDirectSocketOnly) {
+  LcmBus receiver(kUrl);
+  std::vector<std::string> order;
+  receiver.SubscribeDirect<step_t>(
+      kStepChannel,
+      [&](const step_t&, const std::string&) { order.push_back("step"); });
+  receiver.Subscribe<run_end_t>(
+      kRunEndChannel,
+      [&](const run_end_t&, const std::string&) { order.push_back("end"); });
+  ASSERT_TRUE(receiver.direct_receive_active());
+  LcmBus publisher(kUrl);
+  run_end_t end{};
+  end.run_id = 1;
+  end.reason = "a test";
+  ASSERT_TRUE(publisher.Publish(kRunEndChannel, end));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const int64_t start = MonotonicMicros();
+  EXPECT_EQ(receiver.HandleControlTimeoutUs(50'000), 0);
+  EXPECT_GE(MonotonicMicros() - start, 45'000) << "woken by LCM's queue";
+  EXPECT_TRUE(order.empty());
+  ASSERT_TRUE(publisher.Publish(kStepChannel, Step(0)));
+  EXPECT_EQ(receiver.HandleControlTimeoutUs(1'000'000), 1);
+  EXPECT_EQ(order, (std::vector<std::string>{"step"}));
+  EXPECT_EQ(receiver.HandlePending(), 1);
   EXPECT_EQ(order, (std::vector<std::string>{"step", "end"}));
 }
 
