@@ -202,10 +202,12 @@ void PlantServer::Impl::OnReset(const plant_command_t& c) {
   period_us_ = c.tick_period_us;
   if (realtime_ && options_.realtime_priority && !priority_raised_) {
     // The tick loop is the run's clock: above every other process of the
-    // run (every thread of this one, LCM's receive thread included).
+    // run (LCM's receive thread too, where the command passes through it).
     priority_raised_ = true;
-    std::fprintf(stderr, "%s tick loop: %s\n", options_.log_prefix.c_str(),
-                 MakeProcessRealtime(kPlantFifoPriority).what.c_str());
+    const std::string tick = MakeProcessRealtime(kPlantFifoPriority).what;
+    std::fprintf(stderr, "%s tick loop: %s; %s\n", options_.log_prefix.c_str(),
+                 tick.c_str(),
+                 ConfigureRealtimeReceive(bus_.get(), true).c_str());
   }
   episode_ = c.episode;
   episode_step_ = 0;
