@@ -156,18 +156,24 @@ TEST_F(DirectReceiveTest, EveryMessageOnceInTheOrderSent) {
   EXPECT_EQ(receiver.counters().decode_errors.load(), 0);
 }
 
+// Direct steps and LCM's run ends, each handled as its name in `*order`.
+void SubscribeStepsAndEnds(LcmBus* bus, std::vector<std::string>* order) {
+  bus->SubscribeDirect<step_t>(
+      kStepChannel,
+      [order](const step_t&, const std::string&) { order->push_back("step"); });
+  bus->Subscribe<run_end_t>(kRunEndChannel,
+                            [order](const run_end_t&, const std::string&) {
+                              order->push_back("end");
+                            });
+}
+
 // HandlePending() takes everything already there from both sockets, the
 // direct one's first, and returns how many it dispatched; HandleTimeoutUs()
 // one at a time, the direct one's first.
 TEST_F(DirectReceiveTest, PendingMessagesOfBothSocketsAreAllDispatched) {
   LcmBus receiver(kUrl);
   std::vector<std::string> order;
-  receiver.SubscribeDirect<step_t>(
-      kStepChannel,
-      [&](const step_t&, const std::string&) { order.push_back("step"); });
-  receiver.Subscribe<run_end_t>(
-      kRunEndChannel,
-      [&](const run_end_t&, const std::string&) { order.push_back("end"); });
+  SubscribeStepsAndEnds(&receiver, &order);
   ASSERT_TRUE(receiver.direct_receive_active());
   EXPECT_EQ(receiver.HandlePending(), 0);
   LcmBus publisher(kUrl);
@@ -237,12 +243,7 @@ TEST_F(DirectReceiveTest, TheReceiveThreadOfARealtimeProcessIsLowered) {
 TEST_F(DirectReceiveTest, AControlWaitIsEndedByTheDirectSocketOnly) {
   LcmBus receiver(kUrl);
   std::vector<std::string> order;
-  receiver.SubscribeDirect<step_t>(
-      kStepChannel,
-      [&](const step_t&, const std::string&) { order.push_back("step"); });
-  receiver.Subscribe<run_end_t>(
-      kRunEndChannel,
-      [&](const run_end_t&, const std::string&) { order.push_back("end"); });
+  SubscribeStepsAndEnds(&receiver, &order);
   ASSERT_TRUE(receiver.direct_receive_active());
   LcmBus publisher(kUrl);
   run_end_t end{};
