@@ -50,7 +50,8 @@ LcmBus::LcmBus(const std::string& url, int receive_buffer_bytes)
   // HBF_DIRECT_RECEIVE=0 keeps the control path on LCM's receive thread
   // (for A/B measurements, docs/real-time.md).
   direct_allowed_ = filter_port_ > 0 && !SwitchedOff("HBF_DIRECT_RECEIVE");
-  if (UdpmPort(url_) <= 0) {
+  udpm_ = UdpmPort(url_) > 0;
+  if (!udpm_) {
     direct_status_ = "direct receive: off (not a udpm bus)";
   } else if (filter_port_ <= 0) {
     direct_status_ = "direct receive: off (HBF_KERNEL_FILTER=0)";
@@ -268,14 +269,16 @@ int LcmBus::HandleLcm(int timeout_ms) {
 
 int LcmBus::PollSockets(int64_t timeout_us, bool direct_only,
                         bool* direct_ready, bool* lcm_ready) {
-  if (lcm_fileno_ < 0) {
-    // LCM 1.3.1's udpm getFileno() takes a lock and sets up its receive
-    // side on every call; the descriptor never changes once it has one.
-    lcm_fileno_ = lcm_->getFileno();
-    if (lcm_fileno_ < 0) throw std::runtime_error("LCM has no file on " + url_);
+  // LCM 1.3.1's udpm getFileno() takes a lock and sets up its receive side
+  // on every call, and gives its queue's pipe, which never changes; tcpq's
+  // is its socket, new at each reconnection, or -1 while it has none.
+  int lcm_fileno = lcm_fileno_;
+  if (lcm_fileno < 0) {
+    lcm_fileno = lcm_->getFileno();
+    if (udpm_) lcm_fileno_ = lcm_fileno;
   }
   pollfd fds[2] = {};
-  fds[0].fd = direct_only ? -1 : lcm_fileno_;  // poll skips a negative fd
+  fds[0].fd = direct_only ? -1 : lcm_fileno;  // poll skips a negative fd
   fds[0].events = POLLIN;
   const nfds_t count = direct_ ? 2 : 1;
   if (direct_) {
@@ -338,9 +341,8 @@ int LcmBus::HandlePending() {
     int n = 0;
     if (direct_ready) {
       while (HandleDirect() > 0) n++;
-    } else if (lcm_ready) {
-      n = HandleLcm(0);
     }
+    if (n == 0 && lcm_ready) n = HandleLcm(0);
     if (n == 0) break;
     handled += n;
   }

@@ -332,8 +332,9 @@ class LcmBus {
   // The port whose receive socket gets the channel filter; -1 for no filter
   // (not udpm, HBF_KERNEL_FILTER=0, or a subscription it cannot express).
   int filter_port_ = -1;
-  int receive_fd_ = -1;       // LCM's udpm receive socket, once found
-  int lcm_fileno_ = -1;       // what LCM's getFileno() gave, once asked
+  int receive_fd_ = -1;  // LCM's udpm receive socket, once found
+  bool udpm_ = false;
+  int lcm_fileno_ = -1;       // udpm: what LCM's getFileno() gave, once asked
   pid_t receive_thread_ = 0;  // LCM's receive thread, once found
   bool kernel_filter_active_ = false;
   std::vector<ChannelMatch> filter_matches_;
