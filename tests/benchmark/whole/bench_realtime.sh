@@ -18,17 +18,22 @@
 # --timeline each run is also recorded (hbf-logger, one more process on the
 # machine) and taken apart step by step (step_timeline.py: when each member
 # received the step and answered, and the slowest 1 % of the steps).
+# Options after `--` go to every case's run_local.sh (an A/B of one key, e.g.
+# `-- --ddpg.observation_steps 100000` for no training at all).
 #
 #   tests/benchmark/whole/bench_realtime.sh [--steps N] [--build-dir DIR]
 #                                           [--only 1|2|3|4] [--timeline]
+#                                           [-- RUN_LOCAL_OPTIONS...]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
 build="${HBF_BUILD_DIR:-$root/build}"
 steps=3000
 only=""
 timeline=""
+extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
+    --) shift; extra=("$@"); break ;;
     --steps) steps=$2; shift ;;
     --build-dir) build=$2; shift ;;
     --only) only=$2; shift ;;
@@ -39,7 +44,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 if [ -z "${HBF_IN_NETNS:-}" ]; then
-  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --build-dir "$build" ${only:+--only "$only"} ${timeline:+--timeline}
+  exec "$root/tests/tools/run_in_netns.sh" "$0" --steps "$steps" --build-dir "$build" ${only:+--only "$only"} ${timeline:+--timeline} -- "${extra[@]}"
 fi
 export HBF_BUILD_DIR=$build
 out=$(mktemp -d)
@@ -98,7 +103,7 @@ run_case() {
   "$root/launch_scripts/run_local.sh" "$config" --run.mode realtime \
     --run.time_scale "$scale" --run.steps $((warmup + steps)) \
     --run.test_interval 0 --run.out "$out/$name" --run.progress false \
-    ${timeline:+--log} "$@" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
+    ${timeline:+--log} "$@" "${extra[@]}" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
   wait "$watcher" || true
   grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
