@@ -22,6 +22,21 @@ std::string Refusal(int error) {
          (error == EPERM ? ": needs root or CAP_SYS_NICE" : "") + ")";
 }
 
+// "0-3,6" for the CPUs in `set`.
+std::string CpuList(const cpu_set_t& set) {
+  std::string list;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &set)) continue;
+    int last = cpu;
+    while (last + 1 < CPU_SETSIZE && CPU_ISSET(last + 1, &set)) last++;
+    if (!list.empty()) list += ",";
+    list += std::to_string(cpu);
+    if (last > cpu) list += "-" + std::to_string(last);
+    cpu = last;
+  }
+  return list;
+}
+
 }  // namespace
 
 std::vector<pid_t> ProcessThreads() {
@@ -71,6 +86,38 @@ PriorityGrant MakeThreadBackground() {
       ::setpriority(PRIO_PROCESS, static_cast<id_t>(ThreadId()), 19) == 0;
   grant.what = "SCHED_IDLE " + Refusal(error) + ", nice 19" +
                (grant.granted ? " instead" : " refused too");
+  return grant;
+}
+
+PriorityGrant PinThreadToCpu(int index) {
+  PriorityGrant grant;
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (::sched_getaffinity(0, sizeof(allowed), &allowed) != 0) {
+    grant.what = "CPU affinity unknown (" + std::string(std::strerror(errno)) +
+                 "): not pinned";
+    return grant;
+  }
+  const int n = CPU_COUNT(&allowed);
+  if (n < 1 || index < 0) {
+    grant.what = "not pinned";
+    return grant;
+  }
+  int chosen = -1;
+  for (int cpu = 0, seen = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &allowed) && seen++ == index % n) {
+      chosen = cpu;
+      break;
+    }
+  }
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(chosen, &one);
+  grant.granted = ::sched_setaffinity(0, sizeof(one), &one) == 0;
+  grant.what = grant.granted ? "CPU " + std::to_string(chosen) + " (of " +
+                                   CpuList(allowed) + ")"
+                             : "CPU " + std::to_string(chosen) + " refused (" +
+                                   std::strerror(errno) + "): not pinned";
   return grant;
 }
 

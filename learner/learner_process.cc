@@ -317,10 +317,19 @@ void LearnerProcess::Impl::StartRealtime() {
   trainer_ =
       std::make_unique<BackgroundTrainer>(agent_.get(), policy_snapshot_.get(),
                                           max_owed, config_.realtime_priority);
+  // After the trainer started, so that only the acting thread (and the
+  // heartbeat, started later) keeps to the CPU: training is throughput
+  // work the scheduler may balance. Pinned, the 16 members of a step wake
+  // on their CPUs at once instead of the scheduler pushing real-time
+  // threads between CPUs (docs/real-time.md, "Scheduling").
+  const std::string cpu =
+      config_.pin_members ? PinThreadToCpu(options_.member).what
+                          : std::string("any CPU (run.pin_members = false)");
   std::fprintf(stderr,
-               "[learner %d] real time: acting thread %s; training thread "
-               "%s\n",
-               options_.member, acting.c_str(), trainer_->priority().c_str());
+               "[learner %d] real time: acting thread %s, %s; training "
+               "thread %s\n",
+               options_.member, acting.c_str(), cpu.c_str(),
+               trainer_->priority().c_str());
 }
 
 LearnerStats LearnerProcess::Impl::Stats() const {

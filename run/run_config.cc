@@ -35,6 +35,7 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
   c->realtime = s.GetChoice("run.mode") == "realtime";
   c->time_scale = s.GetDouble("run.time_scale");
   c->realtime_priority = s.GetBool("run.realtime_priority");
+  c->pin_members = s.GetBool("run.pin_members");
   c->control_period_ms =
       s.Has("run.control_period_ms") ? s.GetDouble("run.control_period_ms") : 0;
   if (c->control_period_ms <= 0) {
@@ -125,6 +126,9 @@ std::vector<ConfigKey> RunConfigKeys() {
       BoolKey("run.realtime_priority", "true",
               "realtime: run the control threads at SCHED_FIFO and training "
               "at SCHED_IDLE where permitted"),
+      BoolKey("run.pin_members", "true",
+              "realtime: each learner's acting thread keeps to one CPU, "
+              "member m to the (m mod n)-th of the n it may use"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),

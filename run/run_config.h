@@ -51,6 +51,7 @@ struct RunConfig {
   double time_scale = 1;          // wall period = period / time_scale
   double action_deadline_ms = 0;  // plant time after the tick
   bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
+  bool pin_members = true;        // each acting thread on one CPU
   // [plant] (run.env = external)
   std::string plant_name;      // "" = the first plant that joins
   double plant_timeout_s = 3;  // silence or no answer: the plant is lost
