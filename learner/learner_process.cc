@@ -632,6 +632,9 @@ int LearnerProcess::Impl::Run() {
 
   Outcome outcome = Outcome::Completed();
   while (!ended_) {
+    // HBF_RUN_END may have come before its subscription (a late joiner);
+    // the sim's last announcements say the same.
+    if (watcher_->run_ending()) break;
     if (StopRequested()) {
       outcome = Outcome::StoppedBySignal(StopSignal());
       break;

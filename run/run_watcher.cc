@@ -20,7 +20,16 @@ RunWatcher::RunWatcher(LcmBus* bus, int64_t run_id)
       [this](const run_announce_t& msg, const std::string&) {
         if (wanted_run_id_ != 0 && msg.run_id != wanted_run_id_) return;
         if (announce_ && msg.run_id != announce_->run_id) return;
-        if (!announce_) announce_ = msg;
+        const bool ending = msg.phase == run_announce_t::ENDING;
+        if (!announce_) {
+          if (ending) {
+            // Nothing to join; the run given by id will not come back.
+            if (wanted_run_id_ != 0) ending_before_join_ = true;
+            return;
+          }
+          announce_ = msg;
+        }
+        if (ending) run_ending_ = true;
         Heard();
       },
       /*filter_run=*/false);
@@ -51,6 +60,10 @@ bool RunWatcher::WaitForRun(double timeout_s, const std::string& who) {
       throw std::runtime_error(
           "run " + std::to_string(wanted_run_id_) +
           " ended before it started: " + ended_before_start_);
+    }
+    if (ending_before_join_) {
+      throw std::runtime_error("run " + std::to_string(wanted_run_id_) +
+                               " is ending: nothing to join");
     }
     if (MonotonicMicros() > deadline) {
       throw std::runtime_error("no run announced within " +

@@ -21,9 +21,15 @@ class RunWatcher {
   /// Waits for the run's announcement, at most `timeout_s` (0 = forever)
   /// or until a stop signal. Returns false on a stop signal; throws
   /// std::runtime_error on timeout, and when the run given by id ended
-  /// before it was announced (its sim failed before it started). `who` prefixes
-  /// the message printed.
+  /// before it was announced (its sim failed before it started) or is
+  /// ending. `who` prefixes the message printed. A run announced as ending
+  /// is never joined: without an id the watcher waits for the next run.
   bool WaitForRun(double timeout_s, const std::string& who);
+
+  /// Whether the joined run's sim has announced that the run is ending
+  /// (phase ENDING, sent with HBF_RUN_END): the end of the run for a
+  /// process that subscribed to HBF_RUN_END too late to hear it.
+  bool run_ending() const { return run_ending_; }
 
   /// The first announcement of the joined run (call after WaitForRun).
   const run_announce_t& announce() const { return *announce_; }
@@ -40,7 +46,9 @@ class RunWatcher {
   LcmBus* bus_;
   int64_t wanted_run_id_;
   std::optional<run_announce_t> announce_;
-  std::string ended_before_start_;  // the run's end reason, if so
+  std::string ended_before_start_;   // the run's end reason, if so
+  bool ending_before_join_ = false;  // the run given by id: ending when found
+  bool run_ending_ = false;
   int64_t last_heard_us_ = 0;
 };
 
