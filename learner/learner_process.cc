@@ -54,6 +54,12 @@ namespace {
 constexpr int64_t kReadyPeriodUs = 1'000'000;
 // A main loop that did not come round for this long was stopped or starved.
 constexpr int64_t kStallUs = 250'000;
+// The main loop's wait when no message comes: long enough not to wake a
+// real-time acting thread between every two steps (each wake-up of a
+// SCHED_FIFO thread queues before the next member's turn), short enough
+// for the stall detector above and the timers, whose periods are 1 s and
+// more.
+constexpr int kIdleWaitMs = 100;
 // Real time: a trainer more than this many steps' worth of updates behind
 // drops the oldest owed updates (docs/real-time.md, "Learners").
 constexpr int64_t kBacklogSteps = 100;
@@ -640,7 +646,7 @@ int LearnerProcess::Impl::Run() {
       break;
     }
     try {
-      bus_->HandleTimeout(20);
+      bus_->HandleTimeout(kIdleWaitMs);
       bus_->HandlePending();
     } catch (const std::runtime_error& e) {
       // A handler's file error (learner_NN.csv on a full disk) or the bus.
