@@ -48,7 +48,7 @@ PriorityGrant MakeThreadNormal(pid_t tid);
 /// Keeps the calling thread to one of the CPUs it may run on (its affinity
 /// mask, e.g. as `taskset` or a cpuset left it): the (`index` mod n)-th of
 /// those n. Threads it starts later inherit that CPU. `what` says which,
-/// e.g. "CPU 1 (1 of 0-1)"; never throws.
+/// e.g. "CPU 1 (of 0-1)"; never throws.
 PriorityGrant PinThreadToCpu(int index);
 
 /// The kernel's ids of this process's threads (/proc/self/task).
