@@ -22,6 +22,7 @@ set(HBF_LAYER_hbf_sim_process 3)
 set(HBF_LAYER_hbf_learner_process 3)
 set(HBF_LAYER_hbf_arbiter_process 3)
 set(HBF_LAYER_hbf_single_trainer 3)
+set(HBF_LAYER_hbf_actor_inspection 3)
 set(HBF_LAYER_hbf_openloop 3)
 set(HBF_LAYER_hbf_arbiter_offline 3)
 set(HBF_LAYER_hbf_top_process 3)
@@ -56,7 +57,8 @@ function(hbf_check_layers)
   foreach(lib hbf_base hbf_envs hbf_learner hbf_arbiter hbf_experiment
           hbf_run_config hbf_protocol hbf_joined_run hbf_run hbf_sim_process
           hbf_learner_process hbf_arbiter_process hbf_single_trainer
-          hbf_openloop hbf_arbiter_offline hbf_monitor hbf_top_process)
+          hbf_openloop hbf_arbiter_offline hbf_monitor hbf_top_process
+          hbf_actor_inspection)
     _hbf_link_closure(${lib} closure)
     foreach(dep IN LISTS closure)
       if(DEFINED HBF_LAYER_${dep} AND

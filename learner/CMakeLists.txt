@@ -5,6 +5,7 @@
 
 add_library(hbf_learner STATIC
   acting_policy.cc
+  actor_saturation.cc
   action_scaling.cc
   activation.cc
   adam.cc
@@ -31,6 +32,15 @@ add_library(hbf_single_trainer STATIC single_trainer.cc)
 target_link_libraries(hbf_single_trainer PUBLIC hbf_learner hbf_experiment hbf_envs)
 add_executable(hbf-train-single train_single_main.cc)
 target_link_libraries(hbf-train-single PRIVATE hbf_single_trainer
+                      Boost::program_options)
+
+# hbf-inspect-actor: whether a learner's actor can still learn (library +
+# thin main; it reads run folders, so it sits above the run config).
+add_library(hbf_actor_inspection STATIC actor_inspection.cc)
+target_link_libraries(hbf_actor_inspection PUBLIC hbf_learner hbf_run_config
+                      hbf_envs)
+add_executable(hbf-inspect-actor inspect_actor_main.cc)
+target_link_libraries(hbf-inspect-actor PRIVATE hbf_actor_inspection
                       Boost::program_options)
 
 # The hbf-learner process: one member over LCM (library + thin main).

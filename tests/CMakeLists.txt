@@ -78,13 +78,15 @@ add_test(NAME lcm_spy_under_xvfb
 set_tests_properties(lcm_spy_under_xvfb PROPERTIES TIMEOUT 240 LABELS "netns")
 
 # Every launch script's --help, a missing option value, and the command
-# lines of bench_decide, bench_member_updates, hbf-top, hbf-keygen and
-# hbf-plot; replay.sh --key-file's refusal of an unsigned log.
+# lines of bench_decide, bench_member_updates, hbf-top, hbf-keygen,
+# hbf-inspect-actor and hbf-plot; replay.sh --key-file's refusal of an
+# unsigned log.
 add_test(NAME cli_help
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_help_test.sh"
                  "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:bench_decide>
                  $<TARGET_FILE:bench_member_updates> $<TARGET_FILE:hbf-top>
-                 $<TARGET_FILE:hbf-keygen> $<TARGET_FILE:hbf-arbiter-offline>)
+                 $<TARGET_FILE:hbf-keygen> $<TARGET_FILE:hbf-arbiter-offline>
+                 $<TARGET_FILE:hbf-inspect-actor>)
 set_tests_properties(cli_help PROPERTIES TIMEOUT 120)
 
 # No link to a missing file, no citation of files the repository lacks.

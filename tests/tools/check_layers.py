@@ -24,7 +24,7 @@ NOT_ALGORITHMS = {
     # with --env external.
     "sim": {"sim_process", "sim_main", "openloop", "openloop_main"},
     "learner": {"learner_process", "learner_main", "train_single_main",
-                "single_trainer"},
+                "single_trainer", "actor_inspection", "inspect_actor_main"},
     # hbf_arbiter_offline (the offline tool) reads LCM logs.
     "arbiter": {"arbiter_process", "arbiter_main", "offline_main",
                 "offline_options", "offline_replay", "lcm_log_events",

@@ -14,18 +14,22 @@
 #     0600, refuses to overwrite it (exit 2) unless --force, and a reader
 #     (hbf-top --key-file, spy.sh --key-file) refuses a group-readable key
 #     naming chmod 600;
+#   * hbf-inspect-actor: --help prints the usage; no folder, a folder that
+#     is not a run folder and a bad --episodes are errors naming what is
+#     wrong, exit 2;
 #   * replay.sh --key-file refuses (exit 2, before it publishes anything) a
 #     log whose events do not verify with the key (an unsigned log), naming
 #     why (hbf-arbiter-offline --key-file checks it).
 #
-#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE
+#   tests/tools/cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE HBF_INSPECT_ACTOR
 set -u
-src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE}
+src=${1:?usage: cli_help_test.sh SOURCE_DIR BENCH_DECIDE BENCH_MEMBER_UPDATES HBF_TOP HBF_KEYGEN HBF_ARBITER_OFFLINE HBF_INSPECT_ACTOR}
 bench_decide=${2:?}
 bench_member_updates=${3:?}
 hbf_top=${4:?}
 hbf_keygen=${5:?}
 hbf_arbiter_offline=${6:?}
+hbf_inspect_actor=${7:?}
 failures=0
 out=$(mktemp) err=$(mktemp)
 trap 'rm -f "$out" "$err"' EXIT
@@ -124,6 +128,16 @@ chmod 640 "$keydir/run.key"
 run 2 "$hbf_top" --key-file "$keydir/run.key" && { grep -qF "chmod 600" "$err" || fail "hbf-top with a group-readable key: the error does not say chmod 600"; }
 run 2 bash "$src/launch_scripts/spy.sh" --key-file "$keydir/run.key" && { grep -qF "chmod 600" "$err" || fail "spy.sh with a group-readable key: the error does not say chmod 600"; }
 rm -rf "$keydir"
+# hbf-inspect-actor
+if run 0 "$hbf_inspect_actor" --help; then
+  grep -q "hbf-inspect-actor RUN_FOLDER" "$out" || fail "hbf-inspect-actor --help prints no usage"
+fi
+run 2 "$hbf_inspect_actor" && { grep -q "usage: hbf-inspect-actor RUN_FOLDER" "$err" || fail "hbf-inspect-actor without a folder: no usage on stderr"; }
+emptydir=$(mktemp -d)
+run 2 "$hbf_inspect_actor" "$emptydir" && { grep -qF "$emptydir: not a run folder" "$err" || fail "hbf-inspect-actor on an empty folder: the error does not say so: $(head -c 300 "$err")"; }
+run 2 "$hbf_inspect_actor" "$emptydir" --episodes 0 && { grep -qF "episodes must be >= 1" "$err" || fail "hbf-inspect-actor --episodes 0: the error does not name it"; }
+run 2 "$hbf_inspect_actor" "$emptydir" --episodes && { grep -qF "episodes" "$err" || fail "hbf-inspect-actor --episodes without a value: the error does not name it"; }
+rm -rf "$emptydir"
 hbf_plot=$src/python/hbf-plot
 if run 0 "$hbf_plot" --help; then
   grep -q "hbf-plot RUN_FOLDER" "$out" || fail "hbf-plot --help prints no usage"
@@ -135,4 +149,4 @@ if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1
 fi
-echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks, hbf-top, hbf-keygen, hbf-plot)"
+echo "command lines: every check passed (${#scripts[@]} launch scripts, 2 benchmarks, hbf-top, hbf-keygen, hbf-inspect-actor, hbf-plot)"
