@@ -24,6 +24,7 @@ add_library(hbf_base STATIC
   key_file.cc
   lcm_url.cc
   number_parse.cc
+  positional_command_line.cc
   run_key_policy.cc
   sequence_tracker.cc
   settings.cc

@@ -11,6 +11,7 @@
 #include <boost/program_options.hpp>
 
 #include "common/key_file.h"
+#include "common/positional_command_line.h"
 #include "common/process_main.h"
 #include "common/settings.h"
 
@@ -26,26 +27,11 @@ int main(int argc, char** argv) {
         "(hbf-sim: --lcm.key_file FILE).\noptions");
     description.add_options()("help,h", "print this help")(
         "force", po::bool_switch(&force), "replace FILE if it exists");
-    po::options_description hidden;
-    hidden.add_options()("file", po::value<std::string>(&path));
-    po::options_description all;
-    all.add(description).add(hidden);
-    po::positional_options_description positional;
-    positional.add("file", 1);
-    po::variables_map vm;
-    try {
-      po::store(po::command_line_parser(argc, argv)
-                    .options(all)
-                    .positional(positional)
-                    .run(),
-                vm);
-      if (vm.count("help") != 0) {
-        std::cout << "usage: hbf-keygen FILE [--force]\n" << description;
-        return hbf::kExitOk;
-      }
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw hbf::ConfigError(std::string("command line: ") + e.what());
+    const po::variables_map vm =
+        hbf::ParsePositionalCommandLine(argc, argv, description, &path);
+    if (vm.count("help") != 0) {
+      std::cout << "usage: hbf-keygen FILE [--force]\n" << description;
+      return hbf::kExitOk;
     }
     if (path.empty()) {
       throw hbf::ConfigError("usage: hbf-keygen FILE [--force] (try --help)");

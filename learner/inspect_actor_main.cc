@@ -9,6 +9,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/positional_command_line.h"
 #include "common/process_main.h"
 #include "common/settings.h"
 #include "learner/actor_inspection.h"
@@ -31,28 +32,13 @@ int main(int argc, char** argv) {
         "probe episodes (>= 1; the first a test episode of the actor)")(
         "seed", po::value<uint64_t>(&options.seed)->default_value(1),
         "seed of the probe episodes' start states");
-    po::options_description hidden;
-    hidden.add_options()("dir", po::value<std::string>(&options.run_dir));
-    po::options_description all;
-    all.add(description).add(hidden);
-    po::positional_options_description positional;
-    positional.add("dir", 1);
-    po::variables_map vm;
-    try {
-      po::store(po::command_line_parser(argc, argv)
-                    .options(all)
-                    .positional(positional)
-                    .run(),
-                vm);
-      if (vm.count("help") != 0) {
-        std::cout << "usage: hbf-inspect-actor RUN_FOLDER [--episodes N] "
-                     "[--seed S]\n"
-                  << description;
-        return hbf::kExitOk;
-      }
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw hbf::ConfigError(std::string("command line: ") + e.what());
+    const po::variables_map vm = hbf::ParsePositionalCommandLine(
+        argc, argv, description, &options.run_dir);
+    if (vm.count("help") != 0) {
+      std::cout << "usage: hbf-inspect-actor RUN_FOLDER [--episodes N] "
+                   "[--seed S]\n"
+                << description;
+      return hbf::kExitOk;
     }
     if (options.run_dir.empty()) {
       throw hbf::ConfigError(
