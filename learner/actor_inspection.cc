@@ -37,9 +37,9 @@ struct LearnerSet {
 
 // The config.ini of hbf-train-single: [run] env, grl_compat, ...; [ddpg]
 // every DDPG key.
-LearnerSet ReadSingleFolder(const std::string& dir) {
+LearnerSet ReadSingleConfig(const std::string& dir, const std::string& text) {
   const std::string path = dir + "/config.ini";
-  std::istringstream in(ReadFile(path));
+  std::istringstream in(text);
   LearnerSet set;
   InspectedActor actor;
   actor.checkpoint = dir + "/checkpoint.bin";
@@ -80,11 +80,11 @@ LearnerSet ReadSingleFolder(const std::string& dir) {
 }
 
 // The effective config of an ensemble run as hbf-sim wrote it.
-LearnerSet ReadEnsembleFolder(const std::string& dir) {
+LearnerSet ReadEnsembleConfig(const std::string& dir, const std::string& text) {
   const std::string path = dir + "/config.ini";
   RunConfig config;
   try {
-    config = ParseEffectiveConfig(ReadFile(path));
+    config = ParseEffectiveConfig(text);
   } catch (const std::exception& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
@@ -130,17 +130,15 @@ std::vector<InspectedActor> InspectActors(
     throw std::invalid_argument("episodes must be >= 1");
   }
   const std::string& dir = options.run_dir;
-  LearnerSet set;
-  if (IsFile(dir + "/checkpoint.bin")) {
-    set = ReadSingleFolder(dir);
-  } else if (IsFile(dir + "/config.ini")) {
-    set = ReadEnsembleFolder(dir);
-  } else {
-    throw std::invalid_argument(
-        dir +
-        ": not a run folder (no config.ini, nor checkpoint.bin of "
-        "hbf-train-single)");
+  if (!IsFile(dir + "/config.ini")) {
+    throw std::invalid_argument(dir + ": not a run folder (no config.ini)");
   }
+  // hbf-train-single's config has [run] checkpoint_in, hbf-sim's never.
+  const std::string text = ReadFile(dir + "/config.ini");
+  const bool single =
+      ("\n" + text).find("\ncheckpoint_in =") != std::string::npos;
+  const LearnerSet set =
+      single ? ReadSingleConfig(dir, text) : ReadEnsembleConfig(dir, text);
   std::unique_ptr<Environment> env = MakeEnvironment(set.env, set.env_options);
   const EnvSpec& spec = env->Spec();
 
@@ -200,7 +198,8 @@ std::string FormatInspection(const std::vector<InspectedActor>& actors) {
     std::snprintf(
         line, sizeof(line),
         "member %d (%s %d-%d, actor_lr %g, critic_lr %g): %lld states, "
-        "output pre-activation %.2f .. %.2f, at a bound exactly at %.1f %%%s",
+        "output pre-activation %.2f .. %.2f, exactly on a bound in %.1f %% of "
+        "the outputs%s",
         a.member, GetDdpgConfigValue(a.ddpg, "activation").c_str(),
         a.ddpg.layer1, a.ddpg.layer2, a.ddpg.actor_lr, a.ddpg.critic_lr,
         static_cast<long long>(s.states), s.min_preactivation,

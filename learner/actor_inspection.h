@@ -35,15 +35,16 @@ struct InspectedActor {
 ///
 /// The folder is either an ensemble run folder (config.ini as hbf-sim
 /// writes it, checkpoints/member_NN.ckpt) or a results folder of
-/// hbf-train-single (config.ini, checkpoint.bin). Throws
-/// std::invalid_argument naming the file for a folder that is neither, a
+/// hbf-train-single (config.ini with [run] checkpoint_in, checkpoint.bin).
+/// Throws std::invalid_argument naming the file for a folder that is neither, a
 /// config that does not parse, a missing member checkpoint, or one that
 /// does not load (LoadCheckpoint's checks).
 std::vector<InspectedActor> InspectActors(
     const ActorInspectionOptions& options);
 
 /// One line per actor: its shape, the pre-activation range, the pinned
-/// share, and "FROZEN" when every output is pinned.
+/// share of its outputs (states x action dimensions), and "FROZEN" when
+/// every output is pinned.
 std::string FormatInspection(const std::vector<InspectedActor>& actors);
 
 }  // namespace hbf

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
         "run folder (config.ini, checkpoints/member_NN.ckpt) or of a "
         "results folder of hbf-train-single (config.ini, checkpoint.bin) "
         "and prints, per actor, its output pre-activation range and the "
-        "share of states at which its output is exactly on a bound (no "
-        "gradient); FROZEN when that is every state.\noptions");
+        "share of its outputs exactly on a bound (no gradient there); FROZEN "
+        "when that is all of them.\noptions");
     description.add_options()("help,h", "print this help")(
         "episodes",
         po::value<int>(&options.episodes)->default_value(options.episodes),

@@ -66,7 +66,7 @@ TEST(ActorInspectionTest, ASingleResultsFolder) {
   EXPECT_LT(actors[0].saturation.max_preactivation, -30);
   const std::string text = FormatInspection(actors);
   EXPECT_NE(text.find("member 0 (relu 24-16"), std::string::npos) << text;
-  EXPECT_NE(text.find("at a bound exactly at 100.0 %: FROZEN"),
+  EXPECT_NE(text.find("exactly on a bound in 100.0 % of the outputs: FROZEN"),
             std::string::npos)
       << text;
 }
@@ -131,18 +131,29 @@ TEST(ActorInspectionTest, BadFoldersAreNamed) {
   };
   EXPECT_NE(message().find(dir + ": not a run folder"), std::string::npos)
       << message();
-  // A single's folder with a bad DDPG value, then a corrupt checkpoint.
-  WriteFileAtomically(dir + "/checkpoint.bin", "not a checkpoint");
+  // A single's folder: a bad DDPG value, no checkpoint, a corrupt one.
+  const std::string single_run = "[run]\nenv = pendulum\ncheckpoint_in = \n";
   WriteFileAtomically(dir + "/config.ini",
-                      "[run]\nenv = pendulum\n[ddpg]\nlayer1 = -3\n");
-  EXPECT_NE(message().find(dir + "/config.ini:4: "), std::string::npos)
+                      single_run + "[ddpg]\nlayer1 = -3\n");
+  EXPECT_NE(message().find(dir + "/config.ini:5: "), std::string::npos)
       << message();
   EXPECT_NE(message().find("layer1"), std::string::npos) << message();
-  WriteFileAtomically(dir + "/config.ini", "[run]\nenv = pendulum\n");
+  WriteFileAtomically(dir + "/config.ini", single_run);
+  EXPECT_NE(message().find(dir + "/checkpoint.bin: no such checkpoint"),
+            std::string::npos)
+      << message();
+  WriteFileAtomically(dir + "/checkpoint.bin", "not a checkpoint");
   EXPECT_NE(message().find(dir + "/checkpoint.bin"), std::string::npos)
       << message();
-  WriteFileAtomically(dir + "/config.ini", "[ddpg]\nlayer1 = 3\n");
+  EXPECT_EQ(message().find("no such checkpoint"), std::string::npos)
+      << message();
+  WriteFileAtomically(dir + "/config.ini",
+                      "[run]\ncheckpoint_in = \n[ddpg]\nlayer1 = 3\n");
   EXPECT_NE(message().find("no [run] env"), std::string::npos) << message();
+  // An ensemble's config that does not parse names the file.
+  WriteFileAtomically(dir + "/config.ini", "[run]\nno_such_key = 1\n");
+  EXPECT_NE(message().find(dir + "/config.ini: "), std::string::npos)
+      << message();
   options.episodes = 0;
   EXPECT_NE(message().find("episodes must be >= 1"), std::string::npos);
 }
