@@ -139,6 +139,12 @@ std::vector<InspectedActor> InspectActors(
       ("\n" + text).find("\ncheckpoint_in =") != std::string::npos;
   const LearnerSet set =
       single ? ReadSingleConfig(dir, text) : ReadEnsembleConfig(dir, text);
+  if (set.env == kExternalEnv) {
+    throw std::invalid_argument(
+        dir +
+        ": a run of a plant process (run.env = external); the probe "
+        "episodes need one of hbf's own environments");
+  }
   std::unique_ptr<Environment> env = MakeEnvironment(set.env, set.env_options);
   const EnvSpec& spec = env->Spec();
 

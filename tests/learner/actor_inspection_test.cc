@@ -150,6 +150,10 @@ TEST(ActorInspectionTest, BadFoldersAreNamed) {
   WriteFileAtomically(dir + "/config.ini",
                       "[run]\ncheckpoint_in = \n[ddpg]\nlayer1 = 3\n");
   EXPECT_NE(message().find("no [run] env"), std::string::npos) << message();
+  WriteFileAtomically(dir + "/config.ini",
+                      "[run]\nenv = external\ncheckpoint_in = \n");
+  EXPECT_NE(message().find("a run of a plant process"), std::string::npos)
+      << message();
   // An ensemble's config that does not parse names the file.
   WriteFileAtomically(dir + "/config.ini", "[run]\nno_such_key = 1\n");
   EXPECT_NE(message().find(dir + "/config.ini: "), std::string::npos)
