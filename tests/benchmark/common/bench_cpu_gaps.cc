@@ -54,6 +54,7 @@ struct CpuGaps {
   int64_t spun_ns = 0;           // time inside bursts
   int64_t lost_ns = 0;           // in gaps over kCountedGapNs
   std::vector<int64_t> gaps_ns;  // every gap over kCountedGapNs
+  int64_t unlisted_gaps = 0;     // beyond the room of gaps_ns
   int64_t windows = 0;           // 30 ms windows spun
   int64_t windows_with_1ms_gap = 0;
 };
@@ -71,6 +72,9 @@ void Spin(CpuGaps* out, int64_t seconds) {
   param.sched_priority = hbf::kSimFifoPriority;
   out->realtime =
       pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  // Room for every gap up front: a vector growing inside the timed loop
+  // would copy itself there and count that as a gap of the machine.
+  out->gaps_ns.reserve(1 << 20);
   const int64_t end = NowNs() + seconds * 1'000'000'000;
   while (NowNs() < end) {
     const int64_t burst_start = NowNs();
@@ -82,7 +86,11 @@ void Spin(CpuGaps* out, int64_t seconds) {
       const int64_t gap = now - prev;
       if (gap > kCountedGapNs) {
         out->lost_ns += gap;
-        out->gaps_ns.push_back(gap);
+        if (out->gaps_ns.size() < out->gaps_ns.capacity()) {
+          out->gaps_ns.push_back(gap);
+        } else {
+          ++out->unlisted_gaps;
+        }
         if (gap > 1'000'000) window_hit = true;
       }
       if (now - window_start >= kWindowNs) {
@@ -154,6 +162,13 @@ int main(int argc, char** argv) {
         per_minute(2'000'000), longest / 1e6,
         100.0 * r.windows_with_1ms_gap / std::max<int64_t>(1, r.windows),
         static_cast<long long>(r.windows));
+    if (r.unlisted_gaps > 0) {
+      std::printf(
+          "CPU %d: %lld more gaps over 10 us were not kept, so the counts "
+          "and the longest above leave them out (the lost time counts "
+          "them)\n",
+          r.cpu, static_cast<long long>(r.unlisted_gaps));
+    }
   }
   return 0;
 }
