@@ -1,7 +1,7 @@
 # common/: what every part of hbf shares, in two libraries so that the build
 # itself keeps LCM out of the algorithms (docs/architecture.md):
-#   hbf_base  files, CSV, settings, signals, thread priorities, sequence
-#             counting, LCM URL checks, the bounded check of encoded
+#   hbf_base  files, CSV, settings, signals, thread priorities, huge pages,
+#             sequence counting, LCM URL checks, the bounded check of encoded
 #             messages (wire_check), run key files and when a run needs one
 #             (key_file, run_key_policy); header-only random numbers, clocks and
 #             checks. No LCM.
@@ -21,6 +21,7 @@ configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
 add_library(hbf_base STATIC
   config_key.cc
   files.cc
+  huge_pages.cc
   key_file.cc
   lcm_url.cc
   number_parse.cc

@@ -19,6 +19,7 @@
 #include "common/channels.h"
 #include "common/clock.h"
 #include "common/files.h"
+#include "common/huge_pages.h"
 #include "common/lcm_bus.h"
 #include "common/pi_mutex.h"
 #include "common/process_main.h"
@@ -255,6 +256,9 @@ void LearnerProcess::Impl::BuildAgent() {
   const Eigen::VectorXd& lo = run_.action_min;
   const Eigen::VectorXd& hi = run_.action_max;
   steps_ = std::make_unique<LearnerSteps>(a.run_id, obs_dim_, action_dim_);
+  // Real time: the agent's networks and replay memory on malloc's heap, so
+  // that StartRealtime() can put them in huge pages.
+  if (config_.realtime && config_.huge_pages) KeepLargeAllocationsOnHeap();
   agent_ = std::make_unique<DdpgAgent>(member_.ddpg, obs_dim_, lo, hi,
                                        MemberSeed(config_, options_.member),
                                        config_.replay_seed);
@@ -317,6 +321,11 @@ void LearnerProcess::Impl::StartRealtime() {
   acting_ = std::make_unique<ActingPolicy>(
       agent_->ddpg().actor(), agent_->action_min(), agent_->action_max(),
       policy_snapshot_.get());
+  // Everything the training touches is allocated by now (the replay
+  // memory's pages come later, in huge pages too).
+  const std::string memory =
+      config_.huge_pages ? AdviseHeapHugePages().what
+                         : std::string("4 KiB pages (run.huge_pages = false)");
   const DdpgConfig& d = member_.ddpg;
   const int64_t max_owed = std::max<int64_t>(
       1, (kBacklogSteps * d.replay_steps + d.batch_size - 1) / d.batch_size);
@@ -333,9 +342,9 @@ void LearnerProcess::Impl::StartRealtime() {
                           : std::string("any CPU (run.pin_members = false)");
   std::fprintf(stderr,
                "[learner %d] real time: acting thread %s, %s; training "
-               "thread %s\n",
+               "thread %s; %s\n",
                options_.member, acting.c_str(), cpu.c_str(),
-               trainer_->priority().c_str());
+               trainer_->priority().c_str(), memory.c_str());
 }
 
 LearnerStats LearnerProcess::Impl::Stats() const {

@@ -36,6 +36,7 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
   c->time_scale = s.GetDouble("run.time_scale");
   c->realtime_priority = s.GetBool("run.realtime_priority");
   c->pin_members = s.GetBool("run.pin_members");
+  c->huge_pages = s.GetBool("run.huge_pages");
   c->control_period_ms =
       s.Has("run.control_period_ms") ? s.GetDouble("run.control_period_ms") : 0;
   if (c->control_period_ms <= 0) {
@@ -129,6 +130,9 @@ std::vector<ConfigKey> RunConfigKeys() {
       BoolKey("run.pin_members", "true",
               "realtime: each learner's acting thread keeps to one CPU, "
               "member m to the (m mod n)-th of the n it may use"),
+      BoolKey("run.huge_pages", "true",
+              "realtime: the learners keep their networks and replay memory "
+              "in transparent huge pages where the kernel offers them"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),

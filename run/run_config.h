@@ -52,6 +52,7 @@ struct RunConfig {
   double action_deadline_ms = 0;  // plant time after the tick
   bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
   bool pin_members = true;        // each acting thread on one CPU
+  bool huge_pages = true;         // learners' training memory in THP
   // [plant] (run.env = external)
   std::string plant_name;      // "" = the first plant that joins
   double plant_timeout_s = 3;  // silence or no answer: the plant is lost

@@ -169,6 +169,10 @@ void CheckConsistentRun(const std::string& name, int port,
     }
   }
   ASSERT_GE(propose.size(), 5u) << ReadText(run + "/learner_01.csv");
+  // It said where its training memory went (run.huge_pages, on by default):
+  // the heap in huge pages, or why not.
+  const std::string log = ReadText(run + "/logs/learner_01.log");
+  EXPECT_TRUE(Contains(log, "; huge pages: ")) << log;
   std::printf("member 1: proposal %.0f us, training %.0f us per step\n",
               Median(propose), Median(training));
   EXPECT_LT(Median(propose), 1000.0) << ReadText(run + "/learner_01.csv");
