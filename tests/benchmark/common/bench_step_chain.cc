@@ -51,6 +51,7 @@
 
 #include "common/number_parse.h"
 #include "common/thread_priority.h"
+#include "run/latency_record.h"
 
 namespace {
 
@@ -250,21 +251,17 @@ void Train(Training t) {
   }
 }
 
-[[noreturn]] void Member(int member, const Training& training,
-                         int training_threads_per_member) {
+[[noreturn]] void Member(int member, const Training& training, bool train) {
   const int in = ReceiveSocket(kStepPort);
   const int out = SendSocket();
   MakeFifo(hbf::kLearnerFifoPriority);
   Actor actor;
-  for (int t = 0; t < training_threads_per_member; ++t) {
-    std::thread(Train, training).detach();
-  }
+  if (train) std::thread(Train, training).detach();
   Datagram d{};
   for (;;) {
     if (recv(in, &d, sizeof(d), 0) != static_cast<ssize_t>(sizeof(d))) {
       Die("member recv");
     }
-    if (d.step < 0) std::_Exit(0);
     d.value[0] = actor.Forward(d.value);
     d.member = member;
     Send(out, kProposalPort, d);
@@ -283,7 +280,6 @@ void Train(Training t) {
     if (recv(in, &d, sizeof(d), 0) != static_cast<ssize_t>(sizeof(d))) {
       Die("arbiter recv");
     }
-    if (d.step < 0) std::_Exit(0);
     if (d.step != step) {  // a late member's old step starts nothing
       if (d.step < step) continue;
       step = d.step;
@@ -297,13 +293,6 @@ void Train(Training t) {
       Send(out, kFinalPort, d);
     }
   }
-}
-
-double Quantile(const std::vector<double>& sorted, double q) {
-  const size_t i =
-      std::min(sorted.size() - 1,
-               static_cast<size_t>(q * static_cast<double>(sorted.size())));
-  return sorted[i];
 }
 
 template <class T>
@@ -378,7 +367,6 @@ int main(int argc, char** argv) {
   // at duty * cpus / members each, or none.
   const double member_duty =
       std::min(1.0, duty * cpus / static_cast<double>(members));
-  const int trainers = duty > 0 ? 1 : 0;
 
   const int final_in = ReceiveSocket(kFinalPort);
   const int step_out = SendSocket();
@@ -393,7 +381,7 @@ int main(int argc, char** argv) {
       training.period_ns = period_ns;
       training.replay_mib = static_cast<size_t>(train_mib);
       training.huge_pages = huge_pages;
-      Member(m, training, trainers);
+      Member(m, training, duty > 0);
     }
     children.push_back(pid);
   }
@@ -406,7 +394,9 @@ int main(int argc, char** argv) {
 
   const timeval wait{0, static_cast<suseconds_t>(period_ns / 1000 * 2 / 3)};
   setsockopt(final_in, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof(wait));
-  std::vector<double> latency_ms;
+  // Measured as hbf-sim measures a run's (run/latency_record.h), so that
+  // the two p99s compare.
+  hbf::LatencyRecord latency;
   int64_t missed = 0;
   int64_t next = NowNs() + period_ns;
   for (int64_t step = 0; step < steps + kWarmupSteps; ++step) {
@@ -435,30 +425,22 @@ int main(int argc, char** argv) {
     }
     if (step < kWarmupSteps) continue;
     if (answered) {
-      latency_ms.push_back((NowNs() - sent) / 1e6);
+      latency.Add((NowNs() - sent) / 1000);
     } else {
       missed++;
     }
-  }
-  Datagram stop{};
-  stop.step = -1;
-  Send(step_out, kStepPort, stop);
-  for (int m = 0; m < members; ++m) {
-    Datagram s = stop;
-    Send(step_out, kProposalPort, s);
   }
   for (pid_t pid : children) {
     kill(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
   }
-  std::sort(latency_ms.begin(), latency_ms.end());
   char training_what[160];
   std::snprintf(training_what, sizeof(training_what),
                 "%.0f %% of each CPU (SCHED_IDLE), %lld MiB of replay each "
                 "on %s pages",
                 duty * 100, static_cast<long long>(train_mib),
                 huge_pages ? "huge" : "4 KiB");
-  if (latency_ms.empty()) {
+  if (latency.count() == 0) {
     std::printf("bench_step_chain: no step answered (%lld missed)\n",
                 static_cast<long long>(missed));
     return 1;
@@ -472,8 +454,8 @@ int main(int argc, char** argv) {
   std::printf(
       "observation to action: p50 %.3f ms, p90 %.3f ms, p99 %.3f ms, max "
       "%.3f ms; unanswered within 2/3 of the period: %lld\n",
-      Quantile(latency_ms, 0.5), Quantile(latency_ms, 0.9),
-      Quantile(latency_ms, 0.99), latency_ms.back(),
+      latency.Quantile(0.5) / 1e3, latency.Quantile(0.9) / 1e3,
+      latency.Quantile(0.99) / 1e3, latency.Quantile(1.0) / 1e3,
       static_cast<long long>(missed));
   return 0;
 }
