@@ -22,6 +22,7 @@ add_library(hbf_base STATIC
   config_key.cc
   files.cc
   huge_pages.cc
+  memory_monitor.cc
   key_file.cc
   lcm_url.cc
   number_parse.cc

@@ -37,7 +37,8 @@ RealtimeReport::RealtimeReport(const std::string& folder, int num_members)
   ticks_csv_ = std::make_unique<CsvWriter>(
       folder + "/ticks.csv",
       std::vector<std::string>{"step", "episode", "test", "tick_late_us",
-                               "latency_us", "source"});
+                               "latency_us", "source", "published_us",
+                               "monitor_ran"});
   episodes_csv_ = std::make_unique<CsvWriter>(
       folder + "/realtime.csv",
       std::vector<std::string>{
@@ -47,27 +48,27 @@ RealtimeReport::RealtimeReport(const std::string& folder, int num_members)
           "late_proposals", "update_share_min", "update_share_mean"});
 }
 
-void RealtimeReport::OnTick(int64_t step, int64_t episode, bool test,
-                            int64_t lateness_us, int64_t latency_us,
-                            ActionSource source) {
+void RealtimeReport::OnTick(const TickRecord& tick) {
   ticks_++;
-  episode_lateness_.Add(lateness_us);
-  run_lateness_.Add(lateness_us);
-  if (latency_us >= 0) {
-    episode_latency_.Add(latency_us);
-    run_latency_.Add(latency_us);
+  episode_lateness_.Add(tick.lateness_us);
+  run_lateness_.Add(tick.lateness_us);
+  if (tick.monitor_ran) after_monitor_ticks_++;
+  if (tick.latency_us >= 0) {
+    episode_latency_.Add(tick.latency_us);
+    run_latency_.Add(tick.latency_us);
+    (tick.monitor_ran ? after_monitor_latency_ : other_latency_)
+        .Add(tick.latency_us);
     if (recent_latency_.size() < kRecentTicks) {
-      recent_latency_.push_back(latency_us);
+      recent_latency_.push_back(tick.latency_us);
     } else {
-      recent_latency_[recent_next_] = latency_us;
+      recent_latency_[recent_next_] = tick.latency_us;
       recent_next_ = (recent_next_ + 1) % kRecentTicks;
     }
   } else {
     episode_missed_++;
     missed_++;
   }
-  ticks_of_episode_.push_back(
-      {step, episode, test, lateness_us, latency_us, source});
+  ticks_of_episode_.push_back(tick);
 }
 
 void RealtimeReport::EndEpisode(int64_t episode, bool test,
@@ -76,10 +77,11 @@ void RealtimeReport::EndEpisode(int64_t episode, bool test,
   HBF_CHECK(static_cast<int>(members.size()) == n_);
   std::vector<std::vector<std::string>> rows;
   rows.reserve(ticks_of_episode_.size());
-  for (const TickRow& t : ticks_of_episode_) {
+  for (const TickRecord& t : ticks_of_episode_) {
     rows.push_back({std::to_string(t.step), std::to_string(t.episode),
                     t.test ? "1" : "0", std::to_string(t.lateness_us),
-                    std::to_string(t.latency_us), ActionSourceName(t.source)});
+                    std::to_string(t.latency_us), ActionSourceName(t.source),
+                    std::to_string(t.published_us), t.monitor_ran ? "1" : "0"});
   }
   ticks_csv_->WriteRows(rows);
   ticks_of_episode_.clear();
@@ -135,6 +137,16 @@ std::string RealtimeReport::Summary(const std::vector<MemberTiming>& members,
          "\n";
   out += "[sim] observation-to-action latency: " +
          DescribeLatency(run_latency_.Summarize()) + "\n";
+  if (after_monitor_ticks_ > 0) {
+    // docs/real-time.md, "The machine's memory monitor".
+    std::snprintf(text, sizeof(text),
+                  "[sim] the %lld ticks right after the machine's memory "
+                  "monitor ran: ",
+                  static_cast<long long>(after_monitor_ticks_));
+    out += text + DescribeLatency(after_monitor_latency_.Summarize()) +
+           "; the other ticks: " + DescribeLatency(other_latency_.Summarize()) +
+           "\n";
+  }
   std::string late = "[sim] late proposals per member:";
   std::string share =
       "[sim] achieved share of the configured updates per "

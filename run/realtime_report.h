@@ -20,6 +20,19 @@ enum class ActionSource {
 /// "final", "held", "safe".
 const char* ActionSourceName(ActionSource source);
 
+/// One tick as hbf-sim saw it (a row of ticks.csv).
+struct TickRecord {
+  int64_t step = 0;
+  int64_t episode = 0;
+  bool test = false;
+  int64_t lateness_us = 0;  // published this long after it was due
+  int64_t latency_us = -1;  // publishing to the final action; -1: missed
+  ActionSource source = ActionSource::kFinal;
+  int64_t published_us = 0;  // when, on CLOCK_MONOTONIC (perf's -k mono)
+  bool monitor_ran = false;  // the machine's memory monitor got a CPU
+                             // since the previous tick (memory_monitor.h)
+};
+
 /// A member's figures as the sim last heard them (arbiter status and
 /// learner heartbeats), run totals.
 struct MemberTiming {
@@ -31,7 +44,8 @@ struct MemberTiming {
 /// What a real-time run measures and where it writes it
 /// (docs/real-time.md, "What is measured"): ticks.csv (one row per tick:
 /// its lateness, the observation-to-action latency, where the executed
-/// action came from), realtime.csv (one row per episode: lateness and
+/// action came from, when it was published, whether the machine's memory
+/// monitor ran before it), realtime.csv (one row per episode: lateness and
 /// latency p50/p99/max, misses, late actions and proposals, achieved
 /// updates) and the lines of the run summary. Rows of an episode are
 /// written when it ends, whole rows only.
@@ -40,11 +54,8 @@ class RealtimeReport {
   /// Creates (truncates) both files in `folder`, which must exist.
   RealtimeReport(const std::string& folder, int num_members);
 
-  /// One tick: `step` was published `lateness_us` after it was due;
-  /// `latency_us` from publishing it to its final action arriving, -1 when
-  /// it missed the deadline.
-  void OnTick(int64_t step, int64_t episode, bool test, int64_t lateness_us,
-              int64_t latency_us, ActionSource source);
+  /// One tick (docs/real-time.md, "What is measured").
+  void OnTick(const TickRecord& tick);
   /// The run's final actions that came after their step's deadline, so
   /// far (the episode's are the difference to the last call).
   void OnLateActions(int64_t total) {
@@ -76,15 +87,12 @@ class RealtimeReport {
   std::unique_ptr<CsvWriter> episodes_csv_;
   // The episode's ticks as numbers, formatted when it ends: nothing on the
   // tick thread's path allocates strings.
-  struct TickRow {
-    int64_t step, episode;
-    bool test;
-    int64_t lateness_us, latency_us;
-    ActionSource source;
-  };
-  std::vector<TickRow> ticks_of_episode_;
+  std::vector<TickRecord> ticks_of_episode_;
   LatencyRecord episode_lateness_, episode_latency_;
   LatencyRecord run_lateness_, run_latency_;
+  // The run's latency split by the machine's memory monitor.
+  LatencyRecord after_monitor_latency_, other_latency_;
+  int64_t after_monitor_ticks_ = 0;
   std::vector<int64_t> recent_latency_;  // a ring of kRecentTicks
   size_t recent_next_ = 0;
   int64_t episode_missed_ = 0;

@@ -15,6 +15,7 @@
 #include "common/clock.h"
 #include "common/files.h"
 #include "common/lcm_bus.h"
+#include "common/memory_monitor.h"
 #include "common/process_main.h"
 #include "common/signals.h"
 #include "common/thread_priority.h"
@@ -154,7 +155,9 @@ class SimProcess::Impl : public EpisodeDriver {
   std::unique_ptr<CsvWriter> actions_csv_;
 
   // Real time.
-  std::string priority_;  // what the scheduler granted (real time)
+  std::string priority_;        // what the scheduler granted (real time)
+  std::string memory_monitor_;  // the machine's, "" when none (real time)
+  std::unique_ptr<MemoryMonitorWatch> monitor_watch_;  // when one runs
   std::unique_ptr<TickSchedule> ticks_;
   int64_t deadline_us_ = 0;  // the awaited final action's (monotonic)
   std::unique_ptr<RealtimeReport> realtime_;
@@ -544,6 +547,12 @@ void SimProcess::Impl::StartRealtime() {
                FormatShort(config_.control_period_ms).c_str(),
                FormatShort(config_.time_scale).c_str(),
                FormatShort(deadline * 1e-3).c_str(), priority_.c_str());
+  const MemoryMonitors monitors = FindMemoryMonitors();
+  memory_monitor_ = monitors.Describe();
+  if (!memory_monitor_.empty()) {
+    std::fprintf(stderr, "[sim] real time: %s\n", memory_monitor_.c_str());
+    monitor_watch_ = std::make_unique<MemoryMonitorWatch>(monitors.pids);
+  }
   ticks_ = std::make_unique<TickSchedule>(period, deadline);
   const EnvSpec& spec = env_->Spec();
   safe_action_ = Eigen::VectorXd::Zero(spec.action_dim)
@@ -658,7 +667,18 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
   // A plant process gets the action only when it was decided in time;
   // otherwise it holds its previous one by itself.
   if (external_) external_->SetNextActionFresh(source != ActionSource::kHeld);
-  realtime_->OnTick(msg.step, episode_, test, lateness, latency_us, source);
+  TickRecord tick;
+  tick.step = msg.step;
+  tick.episode = episode_;
+  tick.test = test;
+  tick.lateness_us = lateness;
+  tick.latency_us = latency_us;
+  tick.source = source;
+  tick.published_us = published_us;
+  // Read once the step is decided, not before it goes out: a run of the
+  // monitor since the last tick is one before this one's chain.
+  tick.monitor_ran = monitor_watch_ && monitor_watch_->RanSinceLastAsked();
+  realtime_->OnTick(tick);
   RecordAction(*action, msg.step, test, safe, ActionSourceName(source));
   if (step.has_transition) MaybeProgress(false);
   return true;
@@ -786,6 +806,9 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
                 static_cast<long long>(bus_->counters().publish_errors.load()));
   summary += text;
   if (realtime_) {
+    if (!memory_monitor_.empty()) {
+      summary += "[sim] real time: " + memory_monitor_ + "\n";
+    }
     summary += realtime_->Summary(MemberTimings(), SkippedTicks(),
                                   exchange_->late_actions());
   }

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/memory_monitor.h"
 #include "tests/reliability/reliability_helpers.h"
 
 namespace hbf {
@@ -142,11 +143,46 @@ void CheckConsistentRun(const std::string& name, int port,
   EXPECT_TRUE(Contains(summary, "tick lateness: p50 ")) << summary;
   EXPECT_TRUE(Contains(summary, "observation-to-action latency: p50 "));
   EXPECT_TRUE(Contains(summary, "late proposals per member:"));
+  // The machine's memory monitor, where one runs, is named, and the ticks
+  // right after it ran are marked and summarized apart (docs/real-time.md,
+  // "The machine's memory monitor"); where none runs, none is marked.
+  double marked = 0;
+  for (double m : Column(ReadCsv(run + "/ticks.csv"), "monitor_ran")) {
+    EXPECT_TRUE(m == 0 || m == 1) << m;
+    marked += m;
+  }
+  const MemoryMonitors monitors = FindMemoryMonitors();
+  if (monitors.running > 0 && monitors.shortest_sample_us > 0) {
+    EXPECT_TRUE(Contains(summary, "this machine runs a DAMON memory monitor"))
+        << summary;
+    // Ticks 10 ms apart see about one sample per sampling interval.
+    EXPECT_GE(marked, 0.5 * ticks * 10000 / monitors.shortest_sample_us);
+    EXPECT_LT(marked, 0.5 * ticks);
+    EXPECT_TRUE(Contains(summary,
+                         "ticks right after the machine's memory "
+                         "monitor ran: p50 "))
+        << summary;
+  } else {
+    EXPECT_EQ(marked, 0);
+    EXPECT_FALSE(Contains(summary, "memory monitor")) << summary;
+  }
   // run_local.sh drew the real-time figure with the others.
   const std::string png = ReadText(run + "/realtime.png");
   EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n") << "realtime.png";
   EXPECT_TRUE(Contains(summary, "realtime.png")) << summary;
-  // The plant kept its clock: the run took about ticks × 10 ms.
+  // The plant kept its clock: the ticks went out 10 ms apart (the
+  // monotonic time of each, ticks.csv published_us), and the run took about
+  // ticks × 10 ms.
+  std::vector<double> published =
+      Column(ReadCsv(run + "/ticks.csv"), "published_us");
+  ASSERT_EQ(published.size(), static_cast<size_t>(ticks));
+  std::vector<double> gaps;
+  for (size_t i = 1; i < published.size(); ++i) {
+    gaps.push_back(published[i] - published[i - 1]);
+  }
+  EXPECT_GT(*std::min_element(gaps.begin(), gaps.end()), 0);
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  EXPECT_NEAR(gaps[gaps.size() / 2], 10000, 1000) << "median tick gap, us";
   const double wall_s = Column(episodes, "wall_s").back();
   EXPECT_GT(wall_s, 0.95 * ticks * 0.010) << summary;
   EXPECT_LT(wall_s, 1.15 * ticks * 0.010) << summary;

@@ -17,6 +17,21 @@ std::string Read(const std::string& path) {
   return text.str();
 }
 
+TickRecord Tick(int64_t step, int64_t episode, bool test, int64_t lateness_us,
+                int64_t latency_us, ActionSource source, int64_t published_us,
+                bool monitor_ran = false) {
+  TickRecord t;
+  t.step = step;
+  t.episode = episode;
+  t.test = test;
+  t.lateness_us = lateness_us;
+  t.latency_us = latency_us;
+  t.source = source;
+  t.published_us = published_us;
+  t.monitor_ran = monitor_ran;
+  return t;
+}
+
 std::string Folder(const std::string& name) {
   const std::string dir = std::string(HBF_BINARY_DIR) + "/tmp_" + name;
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
@@ -37,22 +52,24 @@ TEST(OwedUpdatesTest, TheConfiguredRatioAfterTheWarmUp) {
 TEST(RealtimeReportTest, WritesTicksAndEpisodesWithWholeRows) {
   const std::string dir = Folder("realtime_report");
   RealtimeReport report(dir, 2);
-  report.OnTick(0, 0, false, 40, 900, ActionSource::kFinal);
-  report.OnTick(1, 0, false, 60, -1, ActionSource::kHeld);
-  report.OnTick(2, 0, false, 50, 1100, ActionSource::kFinal);
+  report.OnTick(Tick(0, 0, false, 40, 900, ActionSource::kFinal, 1000040));
+  report.OnTick(Tick(1, 0, false, 60, -1, ActionSource::kHeld, 1030060));
+  report.OnTick(Tick(2, 0, false, 50, 1100, ActionSource::kFinal, 1060050));
   // Ticks are written when the episode ends, not before.
   EXPECT_EQ(Read(dir + "/ticks.csv"),
-            "step,episode,test,tick_late_us,latency_us,source\n");
+            "step,episode,test,tick_late_us,latency_us,source,published_us,"
+            "monitor_ran\n");
   report.OnLateActions(1);
   std::vector<MemberTiming> members(2);
   members[0] = {3, 90, 100};
   members[1] = {0, 100, 100};
   report.EndEpisode(0, false, members, 0);
   EXPECT_EQ(Read(dir + "/ticks.csv"),
-            "step,episode,test,tick_late_us,latency_us,source\n"
-            "0,0,0,40,900,final\n"
-            "1,0,0,60,-1,held\n"
-            "2,0,0,50,1100,final\n");
+            "step,episode,test,tick_late_us,latency_us,source,published_us,"
+            "monitor_ran\n"
+            "0,0,0,40,900,final,1000040,0\n"
+            "1,0,0,60,-1,held,1030060,0\n"
+            "2,0,0,50,1100,final,1060050,0\n");
   const std::string episodes = Read(dir + "/realtime.csv");
   EXPECT_NE(episodes.find("\n0,0,3,50,60,60,900,1100,1100,1,1,0,3,0.9,0.95\n"),
             std::string::npos)
@@ -72,11 +89,11 @@ TEST(RealtimeReportTest, SecondEpisodeCountsOnlyItsOwn) {
   const std::string dir = Folder("realtime_report2");
   RealtimeReport report(dir, 1);
   std::vector<MemberTiming> members(1);
-  report.OnTick(0, 0, false, 10, 500, ActionSource::kFinal);
+  report.OnTick(Tick(0, 0, false, 10, 500, ActionSource::kFinal, 10));
   members[0] = {2, 10, 10};
   report.OnLateActions(2);
   report.EndEpisode(0, false, members, 0);
-  report.OnTick(1, 1, true, 20, 700, ActionSource::kFinal);
+  report.OnTick(Tick(1, 1, true, 20, 700, ActionSource::kFinal, 30020));
   members[0] = {2, 30, 20};  // 20 updates for 10 owed: the trainer caught up
   report.OnLateActions(2);
   report.EndEpisode(1, true, members, 5);
@@ -85,6 +102,39 @@ TEST(RealtimeReportTest, SecondEpisodeCountsOnlyItsOwn) {
             std::string::npos)
       << episodes;
   EXPECT_EQ(report.Summary(members, 5, 2).find("could not keep up"),
+            std::string::npos);
+}
+
+// The ticks right after the machine's memory monitor ran are counted and
+// summarized apart from the others, and marked in ticks.csv; without any
+// there is no such line.
+TEST(RealtimeReportTest, SplitsTheLatencyByTheMachinesMemoryMonitor) {
+  const std::string dir = Folder("realtime_report_monitor");
+  RealtimeReport report(dir, 1);
+  for (int i = 0; i < 20; ++i) {
+    const bool after = i % 10 == 3;  // ticks 3 and 13
+    report.OnTick(Tick(i, 0, false, 10, after ? 2500 + i : 800 + i,
+                       ActionSource::kFinal, 30000 * i, after));
+  }
+  report.OnTick(Tick(20, 0, false, 10, -1, ActionSource::kHeld, 600000, true));
+  std::vector<MemberTiming> members(1);
+  members[0] = {0, 10, 10};
+  report.EndEpisode(0, false, members, 0);
+  const std::string summary = report.Summary(members, 0, 0);
+  EXPECT_NE(summary.find("[sim] the 3 ticks right after the machine's memory "
+                         "monitor ran: p50 2503 us, p99 2513 us, max 2513 "
+                         "us; the other ticks: p50 809 us, p99 819 us, max "
+                         "819 us\n"),
+            std::string::npos)
+      << summary;
+  const std::string ticks = Read(dir + "/ticks.csv");
+  EXPECT_NE(ticks.find("\n3,0,0,10,2503,final,90000,1\n"), std::string::npos);
+  EXPECT_NE(ticks.find("\n4,0,0,10,804,final,120000,0\n"), std::string::npos);
+  EXPECT_NE(ticks.find("\n20,0,0,10,-1,held,600000,1\n"), std::string::npos);
+
+  RealtimeReport without(Folder("realtime_report_no_monitor"), 1);
+  without.OnTick(Tick(0, 0, false, 10, 800, ActionSource::kFinal, 0));
+  EXPECT_EQ(without.Summary(members, 0, 0).find("memory monitor"),
             std::string::npos);
 }
 

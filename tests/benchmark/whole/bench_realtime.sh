@@ -18,6 +18,9 @@
 # --timeline each run is also recorded (hbf-logger, one more process on the
 # machine) and taken apart step by step (step_timeline.py: when each member
 # received the step and answered, and the slowest 1 % of the steps).
+# Where the machine runs a DAMON memory monitor, the latency is also given
+# apart for the ticks right after it ran and for all others (ticks.csv
+# monitor_ran; docs/real-time.md, "The machine's memory monitor").
 # Options after `--` go to every case's run_local.sh (an A/B of one key, e.g.
 # `-- --ddpg.observation_steps 100000` for no training at all).
 #
@@ -59,6 +62,7 @@ figures() {
 import csv, math, re, sys
 run, warmup = sys.argv[1], int(sys.argv[2])
 late, lat, missed, n = [], [], 0, 0
+after_monitor, other = [], []  # latency split by the machine's memory monitor
 with open(run + "/ticks.csv") as f:
     for r in csv.DictReader(f):
         if int(r["step"]) < warmup:
@@ -69,6 +73,7 @@ with open(run + "/ticks.csv") as f:
             missed += 1
         else:
             lat.append(int(r["latency_us"]))
+        (after_monitor if r["monitor_ran"] == "1" else other).append(int(r["latency_us"]))
 def q(x, p):
     if not x:
         return float("nan")
@@ -82,6 +87,11 @@ print(f"p99 observation-to-action latency {q(lat, .99) / 1000:.3f} ms (p50 {q(la
 print(f"missed deadlines {missed} ({100 * missed / max(1, n):.3f} %)  target < 0.1 %: {'met' if missed < 0.001 * n else 'MISSED'}")
 if shares:
     print(f"achieved share of the configured updates: worst member {min(shares):.0f} %, mean {sum(shares) / len(shares):.1f} %  target >= 95 %: {'met' if min(shares) >= 95 else 'not met'}")
+if after_monitor:
+    # docs/real-time.md, "The machine's memory monitor".
+    for name, x in (("right after the machine's memory monitor ran", after_monitor), ("the other ticks", other)):
+        ok = [v for v in x if v >= 0]
+        print(f"  {name}: {len(x)} ticks, latency p50 {q(ok, .5) / 1000:.3f} ms, p99 {q(ok, .99) / 1000:.3f} ms, max {max(ok, default=0) / 1000:.3f} ms, {len(x) - len(ok)} missed")
 for line in summary.splitlines():
     if "could not keep up" in line:
         print("the run says: " + line.replace("[sim] ", ""))
