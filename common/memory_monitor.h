@@ -30,8 +30,8 @@ struct MemoryMonitors {
 
 /// Reads DAMON's sysfs interface (Linux 5.18 and later): kdamonds/N/state,
 /// kdamonds/N/pid and kdamonds/N/contexts/M/monitoring_attrs/intervals/
-/// sample_us under `damon_admin`. Never throws: no interface, or one this process may not
-/// read, reads as no monitor.
+/// sample_us under `damon_admin`. Never throws: no interface, or one this
+/// process may not read, reads as no monitor.
 MemoryMonitors FindMemoryMonitors(
     const std::string& damon_admin = "/sys/kernel/mm/damon/admin");
 

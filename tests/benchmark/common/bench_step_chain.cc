@@ -49,6 +49,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/memory_monitor.h"
 #include "common/number_parse.h"
 #include "common/thread_priority.h"
 #include "run/latency_record.h"
@@ -397,6 +398,11 @@ int main(int argc, char** argv) {
   // Measured as hbf-sim measures a run's (run/latency_record.h), so that
   // the two p99s compare.
   hbf::LatencyRecord latency;
+  // And split by the machine's memory monitor, as hbf-sim splits a run's
+  // (docs/real-time.md, "The machine's memory monitor").
+  const hbf::MemoryMonitors monitors = hbf::FindMemoryMonitors();
+  hbf::MemoryMonitorWatch monitor_watch(monitors.pids);
+  hbf::LatencyRecord after_monitor, other;
   int64_t missed = 0;
   int64_t next = NowNs() + period_ns;
   for (int64_t step = 0; step < steps + kWarmupSteps; ++step) {
@@ -423,9 +429,12 @@ int main(int argc, char** argv) {
         break;
       }
     }
+    const bool monitor_ran = monitor_watch.RanSinceLastAsked();
     if (step < kWarmupSteps) continue;
     if (answered) {
-      latency.Add((NowNs() - sent) / 1000);
+      const int64_t us = (NowNs() - sent) / 1000;
+      latency.Add(us);
+      (monitor_ran ? after_monitor : other).Add(us);
     } else {
       missed++;
     }
@@ -457,5 +466,15 @@ int main(int argc, char** argv) {
       latency.Quantile(0.5) / 1e3, latency.Quantile(0.9) / 1e3,
       latency.Quantile(0.99) / 1e3, latency.Quantile(1.0) / 1e3,
       static_cast<long long>(missed));
+  if (after_monitor.count() > 0) {
+    std::printf(
+        "%s\n  the %lld steps right after it ran: %s\n  the other "
+        "%lld steps: %s\n",
+        monitors.Describe().c_str(),
+        static_cast<long long>(after_monitor.count()),
+        hbf::DescribeLatency(after_monitor.Summarize()).c_str(),
+        static_cast<long long>(other.count()),
+        hbf::DescribeLatency(other.Summarize()).c_str());
+  }
   return 0;
 }
