@@ -204,8 +204,19 @@ def draw_realtime(run, plt):
         return fig
     top = max(latency.max(initial=0), late.max(initial=0), deadline or 0)
     bins = np.linspace(0, top * 1.05 + 1e-3, 60)
-    left.hist(latency[~missed], bins=bins, alpha=0.7,
-              label="observation to action")
+    # The ticks right after the machine's memory monitor ran, apart
+    # (docs/real-time.md, "The machine's memory monitor"; runs before the
+    # column have none).
+    after = np.array(t.get("monitor_ran", np.zeros(len(step)))) > 0
+    if after.any():
+        left.hist([latency[~missed & ~after], latency[~missed & after]],
+                  bins=bins, alpha=0.7, stacked=True,
+                  label=["observation to action",
+                         "the same, right after the memory monitor ran "
+                         "(%d)" % after.sum()])
+    else:
+        left.hist(latency[~missed], bins=bins, alpha=0.7,
+                  label="observation to action")
     left.hist(late, bins=bins, alpha=0.7, label="tick lateness")
     if deadline:
         left.axvline(deadline, color="red", linestyle="--",
