@@ -667,18 +667,12 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
   // A plant process gets the action only when it was decided in time;
   // otherwise it holds its previous one by itself.
   if (external_) external_->SetNextActionFresh(source != ActionSource::kHeld);
-  TickRecord tick;
-  tick.step = msg.step;
-  tick.episode = episode_;
-  tick.test = test;
-  tick.lateness_us = lateness;
-  tick.latency_us = latency_us;
-  tick.source = source;
-  tick.published_us = published_us;
   // Read once the step is decided, not before it goes out: a run of the
   // monitor since the last tick is one before this one's chain.
-  tick.monitor_ran = monitor_watch_ && monitor_watch_->RanSinceLastAsked();
-  realtime_->OnTick(tick);
+  const bool monitor_ran =
+      monitor_watch_ && monitor_watch_->RanSinceLastAsked();
+  realtime_->OnTick({msg.step, episode_, test, lateness, latency_us, source,
+                     published_us, monitor_ran});
   RecordAction(*action, msg.step, test, safe, ActionSourceName(source));
   if (step.has_transition) MaybeProgress(false);
   return true;

@@ -17,21 +17,6 @@ std::string Read(const std::string& path) {
   return text.str();
 }
 
-TickRecord Tick(int64_t step, int64_t episode, bool test, int64_t lateness_us,
-                int64_t latency_us, ActionSource source, int64_t published_us,
-                bool monitor_ran = false) {
-  TickRecord t;
-  t.step = step;
-  t.episode = episode;
-  t.test = test;
-  t.lateness_us = lateness_us;
-  t.latency_us = latency_us;
-  t.source = source;
-  t.published_us = published_us;
-  t.monitor_ran = monitor_ran;
-  return t;
-}
-
 std::string Folder(const std::string& name) {
   const std::string dir = std::string(HBF_BINARY_DIR) + "/tmp_" + name;
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
@@ -52,9 +37,9 @@ TEST(OwedUpdatesTest, TheConfiguredRatioAfterTheWarmUp) {
 TEST(RealtimeReportTest, WritesTicksAndEpisodesWithWholeRows) {
   const std::string dir = Folder("realtime_report");
   RealtimeReport report(dir, 2);
-  report.OnTick(Tick(0, 0, false, 40, 900, ActionSource::kFinal, 1000040));
-  report.OnTick(Tick(1, 0, false, 60, -1, ActionSource::kHeld, 1030060));
-  report.OnTick(Tick(2, 0, false, 50, 1100, ActionSource::kFinal, 1060050));
+  report.OnTick({0, 0, false, 40, 900, ActionSource::kFinal, 1000040});
+  report.OnTick({1, 0, false, 60, -1, ActionSource::kHeld, 1030060});
+  report.OnTick({2, 0, false, 50, 1100, ActionSource::kFinal, 1060050});
   // Ticks are written when the episode ends, not before.
   EXPECT_EQ(Read(dir + "/ticks.csv"),
             "step,episode,test,tick_late_us,latency_us,source,published_us,"
@@ -89,11 +74,11 @@ TEST(RealtimeReportTest, SecondEpisodeCountsOnlyItsOwn) {
   const std::string dir = Folder("realtime_report2");
   RealtimeReport report(dir, 1);
   std::vector<MemberTiming> members(1);
-  report.OnTick(Tick(0, 0, false, 10, 500, ActionSource::kFinal, 10));
+  report.OnTick({0, 0, false, 10, 500, ActionSource::kFinal, 10});
   members[0] = {2, 10, 10};
   report.OnLateActions(2);
   report.EndEpisode(0, false, members, 0);
-  report.OnTick(Tick(1, 1, true, 20, 700, ActionSource::kFinal, 30020));
+  report.OnTick({1, 1, true, 20, 700, ActionSource::kFinal, 30020});
   members[0] = {2, 30, 20};  // 20 updates for 10 owed: the trainer caught up
   report.OnLateActions(2);
   report.EndEpisode(1, true, members, 5);
@@ -113,10 +98,10 @@ TEST(RealtimeReportTest, SplitsTheLatencyByTheMachinesMemoryMonitor) {
   RealtimeReport report(dir, 1);
   for (int i = 0; i < 20; ++i) {
     const bool after = i % 10 == 3;  // ticks 3 and 13
-    report.OnTick(Tick(i, 0, false, 10, after ? 2500 + i : 800 + i,
-                       ActionSource::kFinal, 30000 * i, after));
+    report.OnTick({i, 0, false, 10, after ? 2500 + i : 800 + i,
+                   ActionSource::kFinal, 30000 * i, after});
   }
-  report.OnTick(Tick(20, 0, false, 10, -1, ActionSource::kHeld, 600000, true));
+  report.OnTick({20, 0, false, 10, -1, ActionSource::kHeld, 600000, true});
   std::vector<MemberTiming> members(1);
   members[0] = {0, 10, 10};
   report.EndEpisode(0, false, members, 0);
@@ -133,7 +118,7 @@ TEST(RealtimeReportTest, SplitsTheLatencyByTheMachinesMemoryMonitor) {
   EXPECT_NE(ticks.find("\n20,0,0,10,-1,held,600000,1\n"), std::string::npos);
 
   RealtimeReport without(Folder("realtime_report_no_monitor"), 1);
-  without.OnTick(Tick(0, 0, false, 10, 800, ActionSource::kFinal, 0));
+  without.OnTick({0, 0, false, 10, 800, ActionSource::kFinal, 0});
   EXPECT_EQ(without.Summary(members, 0, 0).find("memory monitor"),
             std::string::npos);
 }
