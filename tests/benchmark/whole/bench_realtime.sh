@@ -107,15 +107,21 @@ run_case() {
   # Where the CPU goes over the steps after the warm-up, less the last
   # 1000: ticks.csv grows an episode at a time (a half-cheetah episode is
   # 1000 steps), and the second sample must come before the run ends.
-  python3 "$root/tests/benchmark/whole/thread_use.py" window "$out/$name" \
-    "$warmup" $((warmup + steps - 1000)) > "$out/$name.threads" 2>&1 &
-  local watcher=$!
+  local watcher=""
+  if [ "$steps" -gt 1000 ]; then
+    python3 "$root/tests/benchmark/whole/thread_use.py" window "$out/$name" \
+      "$warmup" $((warmup + steps - 1000)) > "$out/$name.threads" 2>&1 &
+    watcher=$!
+  else
+    echo "not measured: needs --steps above 1000" > "$out/$name.threads"
+  fi
   "$root/launch_scripts/run_local.sh" "$config" --run.mode realtime \
     --run.time_scale "$scale" --run.steps $((warmup + steps)) \
     --run.test_interval 0 --run.out "$out/$name" --run.progress false \
     ${timeline:+--log} "$@" "${extra[@]}" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
-  wait "$watcher" || true
-  grep -h "real time:" "$out/$name/logs/sim.log" | head -1 | sed 's/^\[sim\] //'
+  [ -z "$watcher" ] || wait "$watcher" || true
+  # The tick's line, and the machine's memory monitor's where one runs.
+  grep -h "real time:" "$out/$name/logs/sim.log" | head -2 | grep -v "ticks, " | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
   grep -h "direct receive:" "$out/$name/logs/sim.log" "$out/$name/logs/arbiter.log" \
     "$out/$name/logs/learner_00.log"
