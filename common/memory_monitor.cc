@@ -30,6 +30,20 @@ int64_t ReadCount(const std::string& path) {
   return parsed.ok() ? parsed.value : -1;
 }
 
+// The run count (the third field) of a schedstat file open at `fd`, -1
+// where it cannot be read.
+int64_t ReadRuns(int fd) {
+  char text[128];
+  const ssize_t n = pread(fd, text, sizeof(text) - 1, 0);
+  if (n <= 0) return -1;
+  text[n] = '\0';
+  unsigned long long run_ns = 0, wait_ns = 0, runs = 0;
+  if (std::sscanf(text, "%llu %llu %llu", &run_ns, &wait_ns, &runs) != 3) {
+    return -1;
+  }
+  return static_cast<int64_t>(runs);
+}
+
 }  // namespace
 
 std::string MemoryMonitors::Describe() const {
@@ -72,24 +86,6 @@ MemoryMonitors FindMemoryMonitors(const std::string& damon_admin) {
   }
   return found;
 }
-
-namespace {
-
-// The run count (the third field) of a schedstat file open at `fd`, -1
-// where it cannot be read.
-int64_t ReadRuns(int fd) {
-  char text[128];
-  const ssize_t n = pread(fd, text, sizeof(text) - 1, 0);
-  if (n <= 0) return -1;
-  text[n] = '\0';
-  unsigned long long run_ns = 0, wait_ns = 0, runs = 0;
-  if (std::sscanf(text, "%llu %llu %llu", &run_ns, &wait_ns, &runs) != 3) {
-    return -1;
-  }
-  return static_cast<int64_t>(runs);
-}
-
-}  // namespace
 
 MemoryMonitorWatch::MemoryMonitorWatch(const std::vector<int64_t>& pids,
                                        const std::string& proc) {

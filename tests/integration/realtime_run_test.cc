@@ -132,7 +132,8 @@ void CheckConsistentRun(const std::string& name, int port,
   for (double m : Column(realtime, "missed")) missed += m;
   for (double t : Column(realtime, "ticks")) ticks += t;
   EXPECT_EQ(missed, not_final);
-  EXPECT_EQ(ticks, ReadCsv(run + "/ticks.csv").size() - 1);
+  const Rows tick_rows = ReadCsv(run + "/ticks.csv");
+  EXPECT_EQ(ticks, tick_rows.size() - 1);
   const std::string summary = ReadText(run + "/summary.txt");
   *summary_out = summary;
   EXPECT_TRUE(Contains(
@@ -147,16 +148,18 @@ void CheckConsistentRun(const std::string& name, int port,
   // right after it ran are marked and summarized apart (docs/real-time.md,
   // "The machine's memory monitor"); where none runs, none is marked.
   double marked = 0;
-  for (double m : Column(ReadCsv(run + "/ticks.csv"), "monitor_ran")) {
+  for (double m : Column(tick_rows, "monitor_ran")) {
     EXPECT_TRUE(m == 0 || m == 1) << m;
     marked += m;
   }
   const MemoryMonitors monitors = FindMemoryMonitors();
-  if (monitors.running > 0 && monitors.shortest_sample_us > 0) {
+  if (monitors.running > 0) {
     EXPECT_TRUE(Contains(summary, "this machine runs a DAMON memory monitor"))
         << summary;
     // Ticks 10 ms apart see about one sample per sampling interval.
-    EXPECT_GE(marked, 0.5 * ticks * 10000 / monitors.shortest_sample_us);
+    if (monitors.shortest_sample_us > 0) {
+      EXPECT_GE(marked, 0.5 * ticks * 10000 / monitors.shortest_sample_us);
+    }
     EXPECT_LT(marked, 0.5 * ticks);
     EXPECT_TRUE(Contains(summary,
                          "ticks right after the machine's memory "
@@ -173,8 +176,7 @@ void CheckConsistentRun(const std::string& name, int port,
   // The plant kept its clock: the ticks went out 10 ms apart (the
   // monotonic time of each, ticks.csv published_us), and the run took about
   // ticks × 10 ms.
-  std::vector<double> published =
-      Column(ReadCsv(run + "/ticks.csv"), "published_us");
+  std::vector<double> published = Column(tick_rows, "published_us");
   ASSERT_EQ(published.size(), static_cast<size_t>(ticks));
   std::vector<double> gaps;
   for (size_t i = 1; i < published.size(); ++i) {
