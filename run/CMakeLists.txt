@@ -8,7 +8,8 @@
 #                    effective config. No LCM.
 #   hbf_protocol     the rules of a run as pure state machines (clock passed
 #                    in, messages in and out, no bus): the sim's step exchange
-#                    and start gate, the real-time tick schedule, the
+#                    and start gate, the real-time tick schedule and its
+#                    wake-ups after the machine's memory monitor, the
 #                    arbiter's proposal gathering, the
 #                    learner's step rules, the plant session, silence and
 #                    timers, outcomes.
@@ -28,6 +29,7 @@ add_library(hbf_protocol STATIC
   learner_steps.cc
   member_absence.cc
   member_claim.cc
+  monitor_wakeup.cc
   plant_session.cc
   proposal_gathering.cc
   proposal_slots.cc
