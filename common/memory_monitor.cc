@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -60,6 +61,11 @@ std::string MemoryMonitors::Describe() const {
          sampling +
          "): the first step after each of its samples is slower "
          "(docs/real-time.md, \"The machine's memory monitor\")";
+}
+
+std::string DamonAdminDir() {
+  const char* dir = std::getenv("HBF_DAMON_ADMIN");
+  return dir != nullptr && *dir != '\0' ? dir : "/sys/kernel/mm/damon/admin";
 }
 
 MemoryMonitors FindMemoryMonitors(const std::string& damon_admin) {

@@ -13,10 +13,11 @@ namespace hbf {
 // by clearing the accessed bits of page-table entries at its sampling
 // interval, from a kernel thread (kdamond) of its own; virtual machines run
 // it to give cold memory back to their host. On this project's machine
-// (a virtual machine with shadow page tables) every process that a step's
-// chain wakes runs slower in the first step after each sample: that step
-// is 2.5 times slower than the others. A real-time run cannot avoid it, but
-// it can say so, and a real-time machine should not run one.
+// (a virtual machine with shadow page tables) each process pays once, at
+// its first run after a sample, for every page-table entry it has. A
+// real-time run says so, marks the ticks right after a sample, and wakes
+// its processes between two ticks to pay it there (run/monitor_wakeup.h);
+// a real-time machine should not run one.
 
 struct MemoryMonitors {
   int running = 0;                 // kdamonds whose state is "on"
@@ -28,12 +29,17 @@ struct MemoryMonitors {
   std::string Describe() const;
 };
 
+/// Where DAMON's sysfs interface is: /sys/kernel/mm/damon/admin, or the
+/// folder $HBF_DAMON_ADMIN names (a test's monitor of its own: a folder of
+/// the same layout whose kdamond is a process of the test's).
+std::string DamonAdminDir();
+
 /// Reads DAMON's sysfs interface (Linux 5.18 and later): kdamonds/N/state,
 /// kdamonds/N/pid and kdamonds/N/contexts/M/monitoring_attrs/intervals/
 /// sample_us under `damon_admin`. Never throws: no interface, or one this
 /// process may not read, reads as no monitor.
 MemoryMonitors FindMemoryMonitors(
-    const std::string& damon_admin = "/sys/kernel/mm/damon/admin");
+    const std::string& damon_admin = DamonAdminDir());
 
 /// Tells, each time it is asked, whether any of the monitor's threads got a
 /// CPU since the last time (the run count of /proc/PID/schedstat, the third

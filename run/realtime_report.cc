@@ -38,7 +38,7 @@ RealtimeReport::RealtimeReport(const std::string& folder, int num_members)
       folder + "/ticks.csv",
       std::vector<std::string>{"step", "episode", "test", "tick_late_us",
                                "latency_us", "source", "published_us",
-                               "monitor_ran"});
+                               "monitor_ran", "wakeup_lead_us"});
   episodes_csv_ = std::make_unique<CsvWriter>(
       folder + "/realtime.csv",
       std::vector<std::string>{
@@ -81,7 +81,8 @@ void RealtimeReport::EndEpisode(int64_t episode, bool test,
     rows.push_back({std::to_string(t.step), std::to_string(t.episode),
                     t.test ? "1" : "0", std::to_string(t.lateness_us),
                     std::to_string(t.latency_us), ActionSourceName(t.source),
-                    std::to_string(t.published_us), t.monitor_ran ? "1" : "0"});
+                    std::to_string(t.published_us), t.monitor_ran ? "1" : "0",
+                    std::to_string(t.wakeup_lead_us)});
   }
   ticks_csv_->WriteRows(rows);
   ticks_of_episode_.clear();

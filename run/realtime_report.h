@@ -28,9 +28,13 @@ struct TickRecord {
   int64_t lateness_us = 0;  // published this long after it was due
   int64_t latency_us = -1;  // publishing to the final action; -1: missed
   ActionSource source = ActionSource::kFinal;
-  int64_t published_us = 0;  // when, on CLOCK_MONOTONIC (perf's -k mono)
-  bool monitor_ran = false;  // the machine's memory monitor got a CPU
-                             // since the previous tick (memory_monitor.h)
+  int64_t published_us = 0;     // when, on CLOCK_MONOTONIC (perf's -k mono)
+  bool monitor_ran = false;     // the machine's memory monitor got a CPU
+                                // since the previous tick (memory_monitor.h)
+  int64_t wakeup_lead_us = -1;  // the run was woken after a sample of the
+                                // monitor this long before the tick; -1:
+                                // not since the previous tick
+                                // (monitor_wakeup.h)
 };
 
 /// A member's figures as the sim last heard them (arbiter status and

@@ -37,6 +37,7 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
   c->realtime_priority = s.GetBool("run.realtime_priority");
   c->pin_members = s.GetBool("run.pin_members");
   c->huge_pages = s.GetBool("run.huge_pages");
+  c->monitor_wakeup = s.GetBool("run.monitor_wakeup");
   c->control_period_ms =
       s.Has("run.control_period_ms") ? s.GetDouble("run.control_period_ms") : 0;
   if (c->control_period_ms <= 0) {
@@ -133,6 +134,10 @@ std::vector<ConfigKey> RunConfigKeys() {
       BoolKey("run.huge_pages", "true",
               "realtime: the learners keep their networks and replay memory "
               "in transparent huge pages where the kernel offers them"),
+      BoolKey("run.monitor_wakeup", "true",
+              "realtime: where the machine runs a DAMON memory monitor, "
+              "hbf-sim wakes the run's processes after each of its samples, "
+              "between two ticks"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),

@@ -53,6 +53,7 @@ struct RunConfig {
   bool realtime_priority = true;  // SCHED_FIFO / SCHED_IDLE where permitted
   bool pin_members = true;        // each acting thread on one CPU
   bool huge_pages = true;         // learners' training memory in THP
+  bool monitor_wakeup = true;     // wake all after a memory-monitor sample
   // [plant] (run.env = external)
   std::string plant_name;      // "" = the first plant that joins
   double plant_timeout_s = 3;  // silence or no answer: the plant is lost

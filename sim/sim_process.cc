@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -32,6 +33,7 @@
 #include "run/member_absence.h"
 #include "run/member_resources.h"
 #include "run/member_watch.h"
+#include "run/monitor_wakeup.h"
 #include "run/outcome.h"
 #include "run/publish_watch.h"
 #include "run/realtime_report.h"
@@ -55,6 +57,11 @@ constexpr int kPollMs = 20;
 constexpr int64_t kStallUs = 250'000;
 // Copies sent of each unanswered message (episode end, episode result).
 constexpr int kEndRepeats = 3;
+// How often hbf-sim looks at the machine's memory monitor between two ticks,
+// and how near the next tick a wake-up would only crowd its chain
+// (docs/real-time.md, "The machine's memory monitor").
+constexpr int64_t kWakeupPollUs = 2'000;
+constexpr int64_t kWakeupMarginUs = 1'000;
 
 }  // namespace
 
@@ -111,6 +118,15 @@ class SimProcess::Impl : public EpisodeDriver {
   // others' silence.
   void CheckStall();
   void MaybeAnnounce(bool force = false);
+  // Real time: wakes the run's processes (an extra announcement, which all
+  // of them receive) when a sample of the machine's memory monitor is over
+  // and the next tick, due at `next_tick_us`, is not too near (MonitorWakeup).
+  void MaybeWakeAfterMonitor(int64_t next_tick_us);
+  // How long a wait between two ticks may last: the wake-ups' poll, or
+  // unbounded without them.
+  int64_t WaitSliceUs() const;
+  // What the wake-ups do, or did, for the run's output.
+  std::string DescribeMonitorWakeup() const;
   void MaybeProgress(bool force);
   void EndRun(const Outcome& outcome);
   void WriteStatus(const std::string& status);
@@ -158,6 +174,12 @@ class SimProcess::Impl : public EpisodeDriver {
   std::string priority_;        // what the scheduler granted (real time)
   std::string memory_monitor_;  // the machine's, "" when none (real time)
   std::unique_ptr<MemoryMonitorWatch> monitor_watch_;  // when one runs
+  // Wakes the run's processes after each of its samples (its own watch:
+  // monitor_watch_ marks the ticks).
+  std::unique_ptr<MemoryMonitorWatch> wakeup_watch_;
+  std::unique_ptr<MonitorWakeup> monitor_wakeup_;
+  int64_t last_wakeup_us_ = -1;  // when it last woke the run (monotonic)
+  int64_t last_tick_us_ = -1;    // when the last step went out
   std::unique_ptr<TickSchedule> ticks_;
   int64_t deadline_us_ = 0;  // the awaited final action's (monotonic)
   std::unique_ptr<RealtimeReport> realtime_;
@@ -179,7 +201,12 @@ int SimProcess::Run() { return impl_->Run(); }
 bool SimProcess::Impl::ServePlantWait(int64_t timeout_us) {
   CheckStall();
   MaybeAnnounce();
-  bus_->HandleTimeoutUs(timeout_us);
+  // A plant process keeps its own clock: its next state is due a period
+  // after the last one came.
+  if (external_ && external_->state_heard_us() > 0) {
+    MaybeWakeAfterMonitor(external_->state_heard_us() + WallPeriodUs(config_));
+  }
+  bus_->HandleTimeoutUs(std::min(timeout_us, WaitSliceUs()));
   CheckStall();
   return !StopRequested();
 }
@@ -392,6 +419,37 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   bus_->Publish(kRunChannel, msg);
 }
 
+void SimProcess::Impl::MaybeWakeAfterMonitor(int64_t next_tick_us) {
+  if (!monitor_wakeup_) return;
+  const bool ran = wakeup_watch_->RanSinceLastAsked();
+  const int64_t now = MonotonicMicros();
+  if (monitor_wakeup_->Check(ran, now, next_tick_us)) {
+    MaybeAnnounce(/*force=*/true);
+    last_wakeup_us_ = now;
+  }
+}
+
+int64_t SimProcess::Impl::WaitSliceUs() const {
+  return monitor_wakeup_ ? monitor_wakeup_->poll_us()
+                         : std::numeric_limits<int64_t>::max();
+}
+
+std::string SimProcess::Impl::DescribeMonitorWakeup() const {
+  if (!monitor_wakeup_) {
+    return "hbf-sim does not wake the run's processes after the monitor's "
+           "samples (run.monitor_wakeup = false)";
+  }
+  const int64_t woken = monitor_wakeup_->wakeups();
+  const int64_t too_late = monitor_wakeup_->too_late();
+  if (woken + too_late == 0) {
+    return "hbf-sim wakes the run's processes after each of the monitor's "
+           "samples, between two ticks (run.monitor_wakeup)";
+  }
+  return "hbf-sim woke the run's processes after " + std::to_string(woken) +
+         " of the monitor's samples; " + std::to_string(too_late) +
+         " ended too near a tick (run.monitor_wakeup)";
+}
+
 void SimProcess::Impl::WaitForPeers() {
   const int n = config_.num_members();
   std::fprintf(stderr,
@@ -552,6 +610,13 @@ void SimProcess::Impl::StartRealtime() {
   if (!memory_monitor_.empty()) {
     std::fprintf(stderr, "[sim] real time: %s\n", memory_monitor_.c_str());
     monitor_watch_ = std::make_unique<MemoryMonitorWatch>(monitors.pids);
+    if (config_.monitor_wakeup) {
+      wakeup_watch_ = std::make_unique<MemoryMonitorWatch>(monitors.pids);
+      monitor_wakeup_ =
+          std::make_unique<MonitorWakeup>(kWakeupPollUs, kWakeupMarginUs);
+    }
+    std::fprintf(stderr, "[sim] real time: %s\n",
+                 DescribeMonitorWakeup().c_str());
   }
   ticks_ = std::make_unique<TickSchedule>(period, deadline);
   const EnvSpec& spec = env_->Spec();
@@ -598,9 +663,12 @@ bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
       return false;
     }
     MaybeAnnounce();
+    // Between two ticks (the one due at `until_us`).
+    if (!until_action) MaybeWakeAfterMonitor(until_us);
     now = MonotonicMicros();
-    const int64_t wait_us =
+    int64_t wait_us =
         std::min<int64_t>(until_us - now, int64_t{kPollMs} * 1000);
+    if (!until_action) wait_us = std::min(wait_us, WaitSliceUs());
     if (until_action && config_.realtime) {
       // Within a real-time step only the final action wakes the tick
       // thread; statuses wait the few milliseconds to the deadline.
@@ -671,8 +739,12 @@ bool SimProcess::Impl::OnRealtimeStep(const EpisodeStep& step,
   // monitor since the last tick is one before this one's chain.
   const bool monitor_ran =
       monitor_watch_ && monitor_watch_->RanSinceLastAsked();
+  // A wake-up since the last tick went out: how long before this one.
+  const int64_t wakeup_lead_us =
+      last_wakeup_us_ > last_tick_us_ ? published_us - last_wakeup_us_ : -1;
+  last_tick_us_ = published_us;
   realtime_->OnTick({msg.step, episode_, test, lateness, latency_us, source,
-                     published_us, monitor_ran});
+                     published_us, monitor_ran, wakeup_lead_us});
   RecordAction(*action, msg.step, test, safe, ActionSourceName(source));
   if (step.has_transition) MaybeProgress(false);
   return true;
@@ -802,6 +874,7 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
   if (realtime_) {
     if (!memory_monitor_.empty()) {
       summary += "[sim] real time: " + memory_monitor_ + "\n";
+      summary += "[sim] real time: " + DescribeMonitorWakeup() + "\n";
     }
     summary += realtime_->Summary(MemberTimings(), SkippedTicks(),
                                   exchange_->late_actions());

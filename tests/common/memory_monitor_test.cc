@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -50,6 +51,23 @@ class DamonTree {
  private:
   std::string root_;
 };
+
+// A test's monitor of its own stands in for the machine's where
+// HBF_DAMON_ADMIN names it; unset or empty, the kernel's interface.
+TEST(MemoryMonitorTest, HbfDamonAdminNamesTheInterfaceToRead) {
+  DamonTree tree("env");
+  tree.Write("kdamonds/nr_kdamonds", "1");
+  tree.Kdamond(0, "on", {"300000"});
+  ASSERT_EQ(setenv("HBF_DAMON_ADMIN", tree.root().c_str(), 1), 0);
+  EXPECT_EQ(DamonAdminDir(), tree.root());
+  const MemoryMonitors found = FindMemoryMonitors();
+  EXPECT_EQ(found.running, 1);
+  EXPECT_EQ(found.shortest_sample_us, 300000);
+  ASSERT_EQ(setenv("HBF_DAMON_ADMIN", "", 1), 0);
+  EXPECT_EQ(DamonAdminDir(), "/sys/kernel/mm/damon/admin");
+  ASSERT_EQ(unsetenv("HBF_DAMON_ADMIN"), 0);
+  EXPECT_EQ(DamonAdminDir(), "/sys/kernel/mm/damon/admin");
+}
 
 TEST(MemoryMonitorTest, NoInterfaceIsNoMonitor) {
   const MemoryMonitors found =

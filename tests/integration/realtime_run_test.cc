@@ -15,7 +15,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
 
+#include "common/files.h"
 #include "common/memory_monitor.h"
 #include "tests/reliability/reliability_helpers.h"
 
@@ -164,6 +166,9 @@ void CheckConsistentRun(const std::string& name, int port,
     EXPECT_TRUE(Contains(summary,
                          "ticks right after the machine's memory "
                          "monitor ran: p50 "))
+        << summary;
+    // ... and hbf-sim woke the run after its samples (run.monitor_wakeup).
+    EXPECT_TRUE(Contains(summary, "hbf-sim woke the run's processes after "))
         << summary;
   } else {
     EXPECT_EQ(marked, 0);
@@ -321,6 +326,65 @@ TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
   EXPECT_EQ(NumberAfter(summary, " ticks, "), not_final) << summary;
   std::printf("%lld steps held or safe\n%s", static_cast<long long>(not_final),
               summary.c_str());
+}
+
+// After each sample of the machine's memory monitor, hbf-sim wakes the
+// run's processes between two ticks (docs/real-time.md, "The machine's
+// memory monitor"). The monitor is the test's own, so that this holds on
+// every machine: a DAMON sysfs folder (HBF_DAMON_ADMIN) whose kdamond is a
+// shell that wakes every 200 ms, each of its runs a "sample".
+TEST(RealtimeRunTest, AMemoryMonitorsSamplesWakeTheRunBetweenTicks) {
+  const std::string dir = FreshDir("realtime_monitor");
+  const std::string run = dir + "/run";
+  Background kdamond("sh -c 'while :; do sleep 0.2; done'",
+                     dir + "/kdamond.txt");
+  ASSERT_GT(kdamond.pid(), 0);
+  const std::string damon = dir + "/damon/kdamonds";
+  const std::string context = damon + "/0/contexts/0/monitoring_attrs";
+  MakeDirectories(context + "/intervals");
+  WriteFileAtomically(damon + "/nr_kdamonds", "1\n");
+  WriteFileAtomically(damon + "/0/state", "on\n");
+  WriteFileAtomically(damon + "/0/pid", std::to_string(kdamond.pid()) + "\n");
+  WriteFileAtomically(damon + "/0/contexts/nr_contexts", "1\n");
+  WriteFileAtomically(context + "/intervals/sample_us", "200000\n");
+  Background script("env HBF_DAMON_ADMIN='" + dir + "/damon' " + LaunchLocal() +
+                        SmallRun(2, 1000, 7906, 7906) + Realtime() +
+                        " --log --run.out " + run,
+                    dir + "/script.txt");
+  const int code = script.Wait(120);
+  ASSERT_TRUE(code == 0 || code == 4) << script.Output();
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_TRUE(Contains(summary,
+                       "this machine runs a DAMON memory monitor (1 kdamond, "
+                       "sampling every 200 ms)"))
+      << summary;
+  // Its samples were seen between the ticks, and nearly all of them left
+  // time to wake the run before the next tick (1 ms of each 10 ms period
+  // is too near).
+  const long woken = NumberAfter(summary, "woke the run's processes after ");
+  const long too_near = NumberAfter(summary, " of the monitor's samples; ");
+  const double wall_s = Column(ReadCsv(run + "/episodes.csv"), "wall_s").back();
+  std::printf("%.1f s: woken after %ld samples, %ld too near a tick\n", wall_s,
+              woken, too_near);
+  EXPECT_GE(woken + too_near, 0.5 * wall_s / 0.2) << summary;
+  EXPECT_GT(woken, 2 * too_near) << summary;
+  // The ticks right after a sample are marked, as for the machine's own.
+  double marked = 0;
+  for (double m : Column(ReadCsv(run + "/ticks.csv"), "monitor_ran")) {
+    marked += m;
+  }
+  EXPECT_GE(marked, 0.5 * wall_s / 0.2);
+  // Each wake-up is a run announcement on the bus, which every process of
+  // the run receives: the run's log holds one for each (and no more than
+  // those and the 1 Hz ones of the whole run).
+  lcm::LogFile log(run + "/run.lcmlog", "r");
+  ASSERT_TRUE(log.good());
+  long announcements = 0;
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    if (e->channel == "HBF_RUN") announcements++;
+  }
+  EXPECT_GE(announcements, woken);
+  EXPECT_LE(announcements, woken + wall_s + 10);
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST(RealtimeReportTest, WritesTicksAndEpisodesWithWholeRows) {
   // Ticks are written when the episode ends, not before.
   EXPECT_EQ(Read(dir + "/ticks.csv"),
             "step,episode,test,tick_late_us,latency_us,source,published_us,"
-            "monitor_ran\n");
+            "monitor_ran,wakeup_lead_us\n");
   report.OnLateActions(1);
   std::vector<MemberTiming> members(2);
   members[0] = {3, 90, 100};
@@ -51,10 +51,10 @@ TEST(RealtimeReportTest, WritesTicksAndEpisodesWithWholeRows) {
   report.EndEpisode(0, false, members, 0);
   EXPECT_EQ(Read(dir + "/ticks.csv"),
             "step,episode,test,tick_late_us,latency_us,source,published_us,"
-            "monitor_ran\n"
-            "0,0,0,40,900,final,1000040,0\n"
-            "1,0,0,60,-1,held,1030060,0\n"
-            "2,0,0,50,1100,final,1060050,0\n");
+            "monitor_ran,wakeup_lead_us\n"
+            "0,0,0,40,900,final,1000040,0,-1\n"
+            "1,0,0,60,-1,held,1030060,0,-1\n"
+            "2,0,0,50,1100,final,1060050,0,-1\n");
   const std::string episodes = Read(dir + "/realtime.csv");
   EXPECT_NE(episodes.find("\n0,0,3,50,60,60,900,1100,1100,1,1,0,3,0.9,0.95\n"),
             std::string::npos)
@@ -91,15 +91,17 @@ TEST(RealtimeReportTest, SecondEpisodeCountsOnlyItsOwn) {
 }
 
 // The ticks right after the machine's memory monitor ran are counted and
-// summarized apart from the others, and marked in ticks.csv; without any
-// there is no such line.
+// summarized apart from the others, and marked in ticks.csv with the lead of
+// the wake-up before them (monitor_wakeup.h); without any there is no such
+// line.
 TEST(RealtimeReportTest, SplitsTheLatencyByTheMachinesMemoryMonitor) {
   const std::string dir = Folder("realtime_report_monitor");
   RealtimeReport report(dir, 1);
   for (int i = 0; i < 20; ++i) {
     const bool after = i % 10 == 3;  // ticks 3 and 13
     report.OnTick({i, 0, false, 10, after ? 2500 + i : 800 + i,
-                   ActionSource::kFinal, 30000 * i, after});
+                   ActionSource::kFinal, 30000 * i, after,
+                   i == 13 ? 12000 : -1});
   }
   report.OnTick({20, 0, false, 10, -1, ActionSource::kHeld, 600000, true});
   std::vector<MemberTiming> members(1);
@@ -113,9 +115,13 @@ TEST(RealtimeReportTest, SplitsTheLatencyByTheMachinesMemoryMonitor) {
             std::string::npos)
       << summary;
   const std::string ticks = Read(dir + "/ticks.csv");
-  EXPECT_NE(ticks.find("\n3,0,0,10,2503,final,90000,1\n"), std::string::npos);
-  EXPECT_NE(ticks.find("\n4,0,0,10,804,final,120000,0\n"), std::string::npos);
-  EXPECT_NE(ticks.find("\n20,0,0,10,-1,held,600000,1\n"), std::string::npos);
+  EXPECT_NE(ticks.find("\n3,0,0,10,2503,final,90000,1,-1\n"),
+            std::string::npos);
+  EXPECT_NE(ticks.find("\n13,0,0,10,2513,final,390000,1,12000\n"),
+            std::string::npos);
+  EXPECT_NE(ticks.find("\n4,0,0,10,804,final,120000,0,-1\n"),
+            std::string::npos);
+  EXPECT_NE(ticks.find("\n20,0,0,10,-1,held,600000,1,-1\n"), std::string::npos);
 
   RealtimeReport without(Folder("realtime_report_no_monitor"), 1);
   without.OnTick({0, 0, false, 10, 800, ActionSource::kFinal, 0});
