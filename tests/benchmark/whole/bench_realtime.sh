@@ -20,7 +20,10 @@
 # received the step and answered, and the slowest 1 % of the steps).
 # Where the machine runs a DAMON memory monitor, the latency is also given
 # apart for the ticks right after it ran and for all others (ticks.csv
-# monitor_ran; docs/real-time.md, "The machine's memory monitor").
+# monitor_ran; docs/real-time.md, "The machine's memory monitor"), the former
+# by how long before them hbf-sim woke the run (wakeup_lead_us), with what
+# the wake-ups did (run.monitor_wakeup; `-- --run.monitor_wakeup false` to
+# compare).
 # Options after `--` go to every case's run_local.sh (an A/B of one key, e.g.
 # `-- --ddpg.observation_steps 100000` for no training at all).
 #
@@ -63,6 +66,9 @@ import csv, math, re, sys
 run, warmup = sys.argv[1], int(sys.argv[2])
 late, lat, missed, n = [], [], 0, 0
 after_monitor, other = [], []  # latency split by the machine's memory monitor
+# The ticks right after it ran, by how long before them hbf-sim woke the run
+# (run.monitor_wakeup; ticks.csv wakeup_lead_us).
+woken_early, woken_late = [], []
 with open(run + "/ticks.csv") as f:
     for r in csv.DictReader(f):
         if int(r["step"]) < warmup:
@@ -74,6 +80,9 @@ with open(run + "/ticks.csv") as f:
         else:
             lat.append(int(r["latency_us"]))
         (after_monitor if r["monitor_ran"] == "1" else other).append(int(r["latency_us"]))
+        if r["monitor_ran"] == "1":
+            lead = int(r.get("wakeup_lead_us", "-1"))
+            (woken_early if lead >= 4000 else woken_late).append(int(r["latency_us"]))
 def q(x, p):
     if not x:
         return float("nan")
@@ -92,6 +101,10 @@ if after_monitor:
     for name, x in (("right after the machine's memory monitor ran", after_monitor), ("the other ticks", other)):
         ok = [v for v in x if v >= 0]
         print(f"  {name}: {len(x)} ticks, latency p50 {q(ok, .5) / 1000:.3f} ms, p99 {q(ok, .99) / 1000:.3f} ms, max {max(ok, default=0) / 1000:.3f} ms, {len(x) - len(ok)} missed")
+        if x is after_monitor and woken_early:
+            for what, y in (("woken 4 ms or more before", woken_early), ("woken later or not (the sample reached into the tick)", woken_late)):
+                ok = [v for v in y if v >= 0]
+                print(f"    {what}: {len(y)} ticks, latency p50 {q(ok, .5) / 1000:.3f} ms, max {max(ok, default=0) / 1000:.3f} ms")
 for line in summary.splitlines():
     if "could not keep up" in line:
         print("the run says: " + line.replace("[sim] ", ""))
@@ -121,11 +134,13 @@ run_case() {
     ${timeline:+--log} "$@" "${extra[@]}" > "$out/$name.log" 2>&1 || echo "(run exit code $?: see $out/$name/summary.txt)"
   [ -z "$watcher" ] || wait "$watcher" || true
   # The tick's line, and the machine's memory monitor's where one runs.
-  grep -h "real time:" "$out/$name/logs/sim.log" | head -2 | grep -v "ticks, " | sed 's/^\[sim\] //'
+  grep -h "real time:" "$out/$name/logs/sim.log" | head -3 | grep -v "ticks, " | sed 's/^\[sim\] //'
   grep -h "real time:" "$out/$name/logs/learner_00.log" | head -1 | sed 's/^\[learner 0\] //'
   grep -h "direct receive:" "$out/$name/logs/sim.log" "$out/$name/logs/arbiter.log" \
     "$out/$name/logs/learner_00.log"
   figures "$out/$name" "$warmup"
+  # What the wake-ups after the monitor's samples did (run.monitor_wakeup).
+  grep -h "real time: hbf-sim w" "$out/$name/summary.txt" | sed 's/^\[sim\] real time: /  /' || true
   echo "thread use (CPU time, run-queue wait and context switches per step):"
   sed 's/^/  /' "$out/$name.threads"
   if [ -n "$timeline" ]; then
