@@ -10,10 +10,11 @@ namespace hbf {
 ///
 /// On a machine with shadow page tables, each process pays once, at its
 /// first run after a sample of DAMON, for every page-table entry it has
-/// (about 25 ns each): a learner some 60 to 80 µs, 16 of them more than a
-/// millisecond of CPU. Left alone they pay it inside the next tick's chain.
-/// Woken as soon as the sample is over (one extra run announcement, which
-/// every process of the run receives), they pay it between two ticks.
+/// (about 24 ns each): a learner's 2200 or so some 55 µs, 16 learners, the
+/// sim and the arbiter about a millisecond of CPU. Left alone they pay it
+/// inside the next tick's chain. Woken as soon as the sample is over (one extra
+/// run announcement, which every process of the run receives), they pay it
+/// between two ticks.
 ///
 /// The rules, checked every poll_us() between ticks:
 ///  * the monitor had a CPU since the last check: its sample may still be

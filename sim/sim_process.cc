@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -122,8 +121,8 @@ class SimProcess::Impl : public EpisodeDriver {
   // of them receive) when a sample of the machine's memory monitor is over
   // and the next tick, due at `next_tick_us`, is not too near (MonitorWakeup).
   void MaybeWakeAfterMonitor(int64_t next_tick_us);
-  // How long a wait between two ticks may last: the wake-ups' poll, or
-  // unbounded without them.
+  // How long a wait between two ticks may last: the wake-ups' poll, or the
+  // loop's usual kPollMs without them.
   int64_t WaitSliceUs() const;
   // What the wake-ups do, or did, for the run's output.
   std::string DescribeMonitorWakeup() const;
@@ -430,8 +429,7 @@ void SimProcess::Impl::MaybeWakeAfterMonitor(int64_t next_tick_us) {
 }
 
 int64_t SimProcess::Impl::WaitSliceUs() const {
-  return monitor_wakeup_ ? monitor_wakeup_->poll_us()
-                         : std::numeric_limits<int64_t>::max();
+  return monitor_wakeup_ ? monitor_wakeup_->poll_us() : int64_t{kPollMs} * 1000;
 }
 
 std::string SimProcess::Impl::DescribeMonitorWakeup() const {
@@ -666,9 +664,8 @@ bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
     // Between two ticks (the one due at `until_us`).
     if (!until_action) MaybeWakeAfterMonitor(until_us);
     now = MonotonicMicros();
-    int64_t wait_us =
-        std::min<int64_t>(until_us - now, int64_t{kPollMs} * 1000);
-    if (!until_action) wait_us = std::min(wait_us, WaitSliceUs());
+    const int64_t wait_us = std::min<int64_t>(
+        until_us - now, until_action ? int64_t{kPollMs} * 1000 : WaitSliceUs());
     if (until_action && config_.realtime) {
       // Within a real-time step only the final action wakes the tick
       // thread; statuses wait the few milliseconds to the deadline.
