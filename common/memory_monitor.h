@@ -14,7 +14,7 @@ namespace hbf {
 // interval, from a kernel thread (kdamond) of its own; virtual machines run
 // it to give cold memory back to their host. On this project's machine
 // (a virtual machine with shadow page tables) each process pays once, at
-// its first run after a sample, for every page-table entry it has. A
+// its first run after a sample (docs/real-time.md, "Figures"). A
 // real-time run says so, marks the ticks right after a sample, and wakes
 // its processes between two ticks to pay it there (run/monitor_wakeup.h);
 // a real-time machine should not run one.

@@ -9,12 +9,12 @@ namespace hbf {
 /// monitor").
 ///
 /// On a machine with shadow page tables, each process pays once, at its
-/// first run after a sample of DAMON, for every page-table entry it has
-/// (about 24 ns each): a learner's 2200 or so some 55 µs, 16 learners, the
-/// sim and the arbiter about a millisecond of CPU. Left alone they pay it
-/// inside the next tick's chain. Woken as soon as the sample is over (one extra
-/// run announcement, which every process of the run receives), they pay it
-/// between two ticks.
+/// first run after a sample of DAMON (bare processes: about 24 ns for every
+/// page-table entry they have; for hbf's own processes fewer entries did
+/// not make it cheaper, so the cost is not the entries alone). Left alone
+/// they pay it inside the next tick's chain. Woken once the sample is over
+/// (one extra run announcement, which every process of the run receives),
+/// they pay it between two ticks.
 ///
 /// The rules, checked every poll_us() between ticks:
 ///  * the monitor had a CPU since the last check: its sample may still be
