@@ -14,8 +14,10 @@ enum ExitCode : int {
   kExitFailure = 1,      // failed at run time (a peer lost, a file error)
   kExitBadInput = 2,     // bad configuration, arguments or input files
   kExitStopped = 3,      // stopped by a signal (SIGINT/SIGTERM)
-  kExitMembersLost = 4,  // hbf-sim: the run completed, but members were
-                         // lost for part of it (run_local.sh's code 4 too)
+  kExitMembersLost = 4,  // hbf-sim: the run completed, but not as asked
+                         // (members lost for part of it, ticks skipped
+                         // beyond run.max_skipped_ticks; run_local.sh's
+                         // code 4 too)
 };
 
 /// Runs `body` (which returns an exit code) and turns exceptions into the

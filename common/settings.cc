@@ -110,6 +110,7 @@ bool Settings::ParseCommandLine(int argc, const char* const* argv,
     }
     if (key == "config") {
       ParseIniFile(value);
+      config_files_.push_back(value);
     } else {
       cli.emplace_back(key, value);
     }

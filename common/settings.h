@@ -78,6 +78,8 @@ class Settings {
 
   /// The declared keys, in declaration order.
   const std::vector<SettingKey>& keys() const { return keys_; }
+  /// The files named with --config, in order (not those they include).
+  const std::vector<std::string>& config_files() const { return config_files_; }
 
  private:
   void Store(const std::string& key, const std::string& value,
@@ -87,6 +89,7 @@ class Settings {
   std::vector<SettingKey> keys_;
   std::map<std::string, size_t> index_;  // name -> position in keys_
   std::map<std::string, std::string> values_;
+  std::vector<std::string> config_files_;
 };
 
 }  // namespace hbf

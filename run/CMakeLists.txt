@@ -35,6 +35,7 @@ add_library(hbf_protocol STATIC
   proposal_slots.cc
   publish_watch.cc
   sim_contact.cc
+  skipped_ticks.cc
   start_gate.cc
   step_exchange.cc
   tick_schedule.cc)

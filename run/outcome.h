@@ -21,15 +21,24 @@ struct Outcome {
 
   Kind kind = Kind::kCompleted;
   std::string reason = "completed";
-  // Completed, but not as asked (members were lost for part of the run):
-  // the learners still end normally, the sim exits kExitMembersLost.
-  bool members_lost = false;
+  // Completed, but something happened that the status names ("completed,
+  // but ...": members lost for a while, ticks skipped).
+  bool incidents = false;
+  // ... and it counts as not done as asked: the learners still end normally
+  // on the run end, but the sim exits kExitMembersLost (4).
+  bool not_as_asked = false;
 
   static Outcome Completed() { return {Kind::kCompleted, "completed"}; }
+  /// Completed, but with the incidents `why` ("members 3 were lost for 80
+  /// steps (...); 66 ticks were skipped (...)"); `not_as_asked` makes the
+  /// exit code 4.
+  static Outcome CompletedBut(const std::string& why, bool not_as_asked) {
+    return {Kind::kCompleted, "completed, but " + why, true, not_as_asked};
+  }
   /// Completed without some members for part of the run; `why` says which
   /// and for how long (MemberAbsence::Describe()).
   static Outcome CompletedWithoutMembers(const std::string& why) {
-    return {Kind::kCompleted, "completed, but " + why, true};
+    return CompletedBut(why, true);
   }
   /// Stopped by the signal `signal` (SIGINT, SIGTERM).
   static Outcome StoppedBySignal(int signal) {
@@ -48,7 +57,7 @@ struct Outcome {
   int exit_code() const {
     switch (kind) {
       case Kind::kCompleted:
-        return members_lost ? kExitMembersLost : kExitOk;
+        return not_as_asked ? kExitMembersLost : kExitOk;
       case Kind::kStopped:
         return kExitStopped;
       case Kind::kFailed:
@@ -62,7 +71,7 @@ struct Outcome {
   std::string status_line() const {
     switch (kind) {
       case Kind::kCompleted:
-        return members_lost ? reason : "completed";
+        return incidents ? reason : "completed";
       case Kind::kStopped:
         return "stopped: " + reason;
       case Kind::kFailed:

@@ -38,6 +38,7 @@ void ResolveRealtimeKeys(Settings* settings, RunConfig* c) {
   c->pin_members = s.GetBool("run.pin_members");
   c->huge_pages = s.GetBool("run.huge_pages");
   c->monitor_wakeup = s.GetBool("run.monitor_wakeup");
+  c->max_skipped_ticks = s.GetInt("run.max_skipped_ticks");
   c->control_period_ms =
       s.Has("run.control_period_ms") ? s.GetDouble("run.control_period_ms") : 0;
   if (c->control_period_ms <= 0) {
@@ -138,6 +139,10 @@ std::vector<ConfigKey> RunConfigKeys() {
               "realtime: where the machine runs a DAMON memory monitor, "
               "hbf-sim wakes the run's processes after each of its samples, "
               "between two ticks"),
+      IntKey("run.max_skipped_ticks", "0", -1, k2To40,
+             "realtime: a run that skipped more ticks (the sim or the plant "
+             "came to them more than a period late) completes, but exits 4; "
+             "-1 = any number (the status names them either way)"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),

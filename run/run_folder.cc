@@ -44,8 +44,23 @@ void RunFolder::WriteStatus(const std::string& line) const {
   }
 }
 
-void RunFolder::WriteConfig(const std::string& effective_ini) const {
-  WriteFileAtomically(path_ + "/config.ini", effective_ini);
+void RunFolder::WriteConfig(
+    const std::string& effective_ini,
+    const std::vector<std::string>& config_files) const {
+  std::string header;
+  if (!config_files.empty()) {
+    header = "# " + std::string(kConfigFilesComment);
+    for (const std::string& file : config_files) {
+      // One line, whatever the path holds.
+      std::string name = file;
+      for (char& c : name) {
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+      }
+      header += " " + name;
+    }
+    header += " (then the command line's keys)\n";
+  }
+  WriteFileAtomically(path_ + "/config.ini", header + effective_ini);
 }
 
 void RunFolder::WriteVersions(const std::string& env,

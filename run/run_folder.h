@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "sim/env_factory.h"
 
@@ -11,6 +12,9 @@ namespace hbf {
 /// ..., failed: ...), `config.ini` (the effective configuration) and
 /// `versions.txt` (hbf, MuJoCo, the environment and its model). Every file
 /// is written atomically: a reader sees the old or the new text, whole.
+/// The words of config.ini's first line before the configuration files.
+inline constexpr const char* kConfigFilesComment = "configuration files:";
+
 class RunFolder {
  public:
   /// Creates `path` (and its parents). Throws std::invalid_argument when
@@ -24,7 +28,11 @@ class RunFolder {
   /// place, in the space it already holds, so that it can still say why the
   /// run ended; throws only when that fails too.
   void WriteStatus(const std::string& line) const;
-  void WriteConfig(const std::string& effective_ini) const;
+  /// config.ini: the effective configuration, after a comment line that
+  /// names the configuration files it came from (`config_files`, those of
+  /// --config), for whoever reads the folder later (hbf-plot's captions).
+  void WriteConfig(const std::string& effective_ini,
+                   const std::vector<std::string>& config_files = {}) const;
   void WriteVersions(const std::string& env, const EnvOptions& options) const;
 
  private:

@@ -22,11 +22,35 @@ std::string FormatDuration(double seconds) {
   return text;
 }
 
+void StepRate::Add(double elapsed_s, int64_t steps) {
+  if (!samples_.empty() && elapsed_s - samples_.back().elapsed_s < 1.0) return;
+  samples_.push_back({elapsed_s, steps});
+  // Keep one sample at or before the window's start, so that the window
+  // is spanned whole.
+  while (samples_.size() > 2 &&
+         elapsed_s - samples_[1].elapsed_s >= window_s_) {
+    samples_.pop_front();
+  }
+}
+
+double StepRate::Recent() const {
+  if (samples_.size() < 2) return NAN;
+  const Sample& first = samples_.front();
+  const Sample& last = samples_.back();
+  const double span = last.elapsed_s - first.elapsed_s;
+  if (span < 1.0) return NAN;
+  return (last.steps - first.steps) / span;
+}
+
 std::string ProgressLine(const RunTally& tally, int64_t budget_steps,
-                         double elapsed_s) {
-  const double rate = elapsed_s > 0 ? tally.learning_steps / elapsed_s : 0;
+                         double elapsed_s, double recent_rate,
+                         int64_t training_from) {
+  const double rate = std::isfinite(recent_rate) ? recent_rate
+                      : elapsed_s > 0 ? tally.learning_steps / elapsed_s
+                                      : 0;
+  const bool training = tally.learning_steps >= training_from;
   const double eta =
-      rate > 0 ? (budget_steps - tally.learning_steps) / rate : NAN;
+      training && rate > 0 ? (budget_steps - tally.learning_steps) / rate : NAN;
   const double done =
       budget_steps > 0
           ? std::min<double>(
@@ -43,7 +67,11 @@ std::string ProgressLine(const RunTally& tally, int64_t budget_steps,
                     ? "-"
                     : FormatShort(tally.test_returns.back(), 6).c_str(),
                 rate, FormatDuration(eta).c_str());
-  return line;
+  std::string text = line;
+  if (!training) {
+    text += " (training starts at step " + std::to_string(training_from) + ")";
+  }
+  return text;
 }
 
 }  // namespace hbf

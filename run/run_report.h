@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <deque>
 #include <string>
 
 #include "run/results_files.h"
@@ -10,10 +12,41 @@ namespace hbf {
 /// "42s", "3m05s", "1h02m"; "?" for a negative or non-finite duration.
 std::string FormatDuration(double seconds);
 
+/// The rate of learning steps as the progress line gives it: over the
+/// last `window_s` seconds since training started, not over the whole run,
+/// so that the first line already says how fast this machine trains (the
+/// steps before ddpg.observation_steps train nothing and go many times
+/// faster) and a rate that changes shows at once (docs/running.md, "The
+/// progress line"). Pure: the time is passed in.
+class StepRate {
+ public:
+  explicit StepRate(double window_s = 60) : window_s_(window_s) {}
+
+  /// Learning steps `steps` done at `elapsed_s` since the run started; a
+  /// sample is kept at most once a second.
+  void Add(double elapsed_s, int64_t steps);
+  /// Forgets the samples so far (training starts now).
+  void Restart() { samples_.clear(); }
+
+  /// Steps per second over the window; NaN until the samples span 1 s.
+  double Recent() const;
+
+ private:
+  struct Sample {
+    double elapsed_s;
+    int64_t steps;
+  };
+  double window_s_;
+  std::deque<Sample> samples_;
+};
+
 /// hbf-sim's progress line (docs/running.md): learning steps done of the
 /// budget, episodes, the last test return, steps/s and the ETA, from the
-/// tally and the seconds since the run started.
+/// tally and the rate of StepRate (`recent_rate`, NaN: the mean since the
+/// start of the run); `training_from` > the steps done: training has not
+/// started yet, the ETA is not known.
 std::string ProgressLine(const RunTally& tally, int64_t budget_steps,
-                         double elapsed_s);
+                         double elapsed_s, double recent_rate = NAN,
+                         int64_t training_from = 0);
 
 }  // namespace hbf

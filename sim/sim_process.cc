@@ -40,6 +40,7 @@
 #include "run/run_folder.h"
 #include "run/run_report.h"
 #include "run/silence_watch.h"
+#include "run/skipped_ticks.h"
 #include "run/start_gate.h"
 #include "run/step_exchange.h"
 #include "run/tick_schedule.h"
@@ -128,6 +129,9 @@ class SimProcess::Impl : public EpisodeDriver {
   std::string DescribeMonitorWakeup() const;
   void MaybeProgress(bool force);
   void EndRun(const Outcome& outcome);
+  // A completed run's outcome: "completed", or "completed, but" what
+  // happened (members lost for a while, ticks skipped).
+  Outcome CompletedOutcome() const;
   void WriteStatus(const std::string& status);
   // Prints the summary and writes summary.txt; returns the write error, or
   // "" when it was written.
@@ -149,11 +153,15 @@ class SimProcess::Impl : public EpisodeDriver {
   int64_t announce_seq_ = 0;
   PeriodicTimer announce_timer_{kAnnouncePeriodUs};
   StallDetector stall_{kStallUs};
+  int64_t stalled_us_ = 0;  // hbf-sim did not run, while the run ran
   int64_t start_us_ = 0;
   int64_t step_ = 0;  // next step_t.step
   int64_t episode_ = 0;
   RunTally tally_;
   int64_t last_progress_us_ = 0;
+  StepRate step_rate_;         // the progress line's steps/s
+  int64_t training_from_ = 0;  // the learning step the first member trains at
+  bool training_started_ = false;
   std::string failure_;
 
   // What the arbiter said.
@@ -275,7 +283,7 @@ void SimProcess::Impl::FailBeforeStart(const std::string& reason) {
   const Outcome failed = Outcome::Failed(reason);
   std::fprintf(stderr, "[sim] %s\n", reason.c_str());
   folder_ = std::make_unique<RunFolder>(config_.out);
-  folder_->WriteConfig(effective_ini_);
+  folder_->WriteConfig(effective_ini_, settings_.config_files());
   folder_->WriteVersions(config_.env, config_.env_options);
   WriteStatus(failed.status_line());
   WriteFileAtomically(config_.out + "/summary.txt",
@@ -289,7 +297,7 @@ void SimProcess::Impl::FailBeforeStart(const std::string& reason) {
 void SimProcess::Impl::PrepareRunFolder() {
   folder_ = std::make_unique<RunFolder>(config_.out);
   WriteStatus("running");
-  folder_->WriteConfig(effective_ini_);
+  folder_->WriteConfig(effective_ini_, settings_.config_files());
   folder_->WriteVersions(config_.env, config_.env_options);
   results_ = std::make_unique<ResultsFiles>(config_.out);
   if (config_.record_actions) {
@@ -358,6 +366,7 @@ void SimProcess::Impl::CheckStall() {
     // hbf-sim was stopped or starved: the arbiter's silence meanwhile is
     // not the arbiter's.
     if (exchange_) exchange_->Paused(gap);
+    if (phase_ == run_announce_t::RUNNING) stalled_us_ += gap;
     members_.Paused(gap);
     if (external_) external_->Paused(gap);
   }
@@ -778,12 +787,19 @@ bool SimProcess::Impl::RunOneEpisode(int64_t episode, bool test) {
 void SimProcess::Impl::MaybeProgress(bool force) {
   if (!config_.progress) return;
   const int64_t now = MonotonicMicros();
+  const double elapsed_s = (now - start_us_) * 1e-6;
+  if (!training_started_ && tally_.learning_steps >= training_from_) {
+    // The steps before train nothing: they say nothing of the rate.
+    training_started_ = true;
+    step_rate_.Restart();
+  }
+  step_rate_.Add(elapsed_s, tally_.learning_steps);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const int64_t period = tty ? 500'000 : 10'000'000;
   if (!force && now - last_progress_us_ < period) return;
   last_progress_us_ = now;
-  std::string line =
-      ProgressLine(tally_, config_.steps, (now - start_us_) * 1e-6);
+  std::string line = ProgressLine(tally_, config_.steps, elapsed_s,
+                                  step_rate_.Recent(), training_from_);
   if (realtime_) {
     char text[96];
     std::snprintf(text, sizeof(text), " | missed %lld | p99 latency %.2f ms",
@@ -797,6 +813,25 @@ void SimProcess::Impl::MaybeProgress(bool force) {
     std::fprintf(stderr, "%s\n", line.c_str());
   }
   std::fflush(stderr);
+}
+
+Outcome SimProcess::Impl::CompletedOutcome() const {
+  std::vector<std::string> incidents;
+  bool not_as_asked = false;
+  if (absence_->any()) {
+    incidents.push_back(absence_->Describe());
+    not_as_asked = true;
+  }
+  if (config_.realtime) {
+    const hbf::SkippedTicks skipped{SkippedTicks(), stalled_us_,
+                                    external_ != nullptr};
+    if (skipped.skipped > 0) incidents.push_back(skipped.Describe());
+    not_as_asked = not_as_asked || skipped.Fail(config_.max_skipped_ticks);
+  }
+  if (incidents.empty()) return Outcome::Completed();
+  std::string why = incidents[0];
+  for (size_t i = 1; i < incidents.size(); ++i) why += "; " + incidents[i];
+  return Outcome::CompletedBut(why, not_as_asked);
 }
 
 void SimProcess::Impl::EndRun(const Outcome& outcome) {
@@ -877,10 +912,10 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
                                   exchange_->late_actions());
   }
   if (external_) summary += "[sim] " + external_->Describe() + "\n";
-  if (absence_->any()) {
-    // Wherever they ran: members of other hosts too, which the launch
-    // script on this host cannot watch.
-    summary += "[sim] " + absence_->Describe() + "\n";
+  if (outcome.incidents) {
+    // Members lost for a while wherever they ran (of other hosts too, which
+    // the launch script on this host cannot watch), ticks skipped.
+    summary += "[sim] " + outcome.status_line() + "\n";
   }
   summary += "[sim] files: " + config_.out + "\n";
   std::fputs(summary.c_str(), stderr);
@@ -964,6 +999,12 @@ int SimProcess::Impl::Run() {
   }
 
   phase_ = run_announce_t::RUNNING;
+  for (const MemberConfig& member : config_.members) {
+    if (member.learning) {
+      training_from_ =
+          std::max<int64_t>(training_from_, member.ddpg.observation_steps);
+    }
+  }
   start_us_ = MonotonicMicros();
   if (ticks_) ticks_->Start(start_us_);
   exchange_->HeardArbiter(MonotonicMicros());
@@ -989,11 +1030,10 @@ int SimProcess::Impl::Run() {
   if (config_.progress && ::isatty(STDERR_FILENO)) std::fputs("\n", stderr);
 
   const Outcome outcome =
-      !completed        ? !failure_.empty() ? Outcome::Failed(failure_)
-                                            : Outcome::StoppedBySignal(StopSignal())
-             : absence_->any() ? Outcome::CompletedWithoutMembers(absence_->Describe())
-                        : Outcome::Completed();
-  if (!outcome.completed() || outcome.members_lost) {
+      !completed ? !failure_.empty() ? Outcome::Failed(failure_)
+                                     : Outcome::StoppedBySignal(StopSignal())
+                 : CompletedOutcome();
+  if (!outcome.completed() || outcome.incidents) {
     std::fprintf(stderr, "[sim] %s\n", outcome.reason.c_str());
   }
   EndRun(outcome);

@@ -294,6 +294,44 @@ TEST(RealtimeRunTest, AStoppedMemberIsMissingWhileThePlantKeepsItsRate) {
               missed_others, summary.c_str());
 }
 
+// hbf-sim itself stopped (SIGSTOP) for a second: the ticks of that second
+// are skipped, and that is an incident the status names with how long the
+// sim did not run; by default (run.max_skipped_ticks = 0) the run then did
+// not do what was asked: exit 4, never a plain "completed".
+TEST(RealtimeRunTest, AStalledSimIsNamedInTheStatusAndExitsFour) {
+  const std::string dir = FreshDir("realtime_sim_stall");
+  const std::string run = dir + "/run";
+  Background script(LaunchLocal() + SmallRun(2, 1500, 7907, 7907) + Realtime() +
+                        " --run.out " + run,
+                    dir + "/script.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 3; }, 90))
+      << script.Output();
+  const auto pids = FindProcesses({"hbf-sim", "7907"});
+  ASSERT_EQ(pids.size(), 1u);
+  ASSERT_EQ(kill(pids[0], SIGSTOP), 0);
+  usleep(1'000'000);
+  ASSERT_EQ(kill(pids[0], SIGCONT), 0);
+  const int code = script.Wait(200);
+  EXPECT_EQ(code, 4) << script.Output();
+  const std::string status = ReadText(run + "/status");
+  const std::string summary = ReadText(run + "/summary.txt");
+  // About 100 ticks of 10 ms.
+  const long skipped = SkippedTicks(summary);
+  EXPECT_GE(skipped, 80) << summary;
+  const std::string words =
+      std::to_string(skipped) + " ticks were skipped (the sim did not run for ";
+  EXPECT_EQ(status.rfind("completed, but ", 0), 0u) << status;
+  ASSERT_TRUE(Contains(status, words)) << status;
+  const double stalled_s =
+      std::stod(status.substr(status.find(words) + words.size()));
+  EXPECT_GE(stalled_s, 0.9) << status;
+  EXPECT_LT(stalled_s, 2.0) << status;
+  EXPECT_TRUE(Contains(summary, "[sim] " + status)) << summary;
+  EXPECT_TRUE(Contains(script.Output(), "run_local.sh: the run " + status))
+      << script.Output();
+}
+
 TEST(RealtimeRunTest, AStoppedArbiterMeansHeldActionsAndNoLateOneApplied) {
   const std::string dir = FreshDir("realtime_arbiter_stop");
   const std::string run = dir + "/run";

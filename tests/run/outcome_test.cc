@@ -37,6 +37,22 @@ TEST(OutcomeTest, ACompletedRunWithoutSomeMembersSaysSoAndExitsFour) {
             "completed, but member 3 was lost for 80 steps");
 }
 
+TEST(OutcomeTest, ACompletedRunWithIncidentsNamesThemAndItsKeyDecidesTheCode) {
+  const Outcome counted = Outcome::CompletedBut(
+      "66 ticks were skipped (the sim did not run for 2.0 s)", true);
+  EXPECT_EQ(counted.run_end_status(), run_end_t::COMPLETED);
+  EXPECT_EQ(counted.exit_code(), kExitMembersLost);
+  EXPECT_EQ(counted.status_line(),
+            "completed, but 66 ticks were skipped (the sim did not run for "
+            "2.0 s)");
+  // Allowed by the user (run.max_skipped_ticks): named, but a success.
+  const Outcome allowed = Outcome::CompletedBut(
+      "3 ticks were skipped (the sim came to them more than a period late)",
+      false);
+  EXPECT_EQ(allowed.exit_code(), kExitOk);
+  EXPECT_EQ(allowed.status_line().rfind("completed, but 3 ticks", 0), 0u);
+}
+
 TEST(OutcomeTest, TheWireValuesAreTheDocumentedOnes) {
   // docs/protocol.md: run_end_t.status 0 completed, 1 stopped, 2 failed.
   EXPECT_EQ(run_end_t::COMPLETED, 0);
