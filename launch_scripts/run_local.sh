@@ -33,10 +33,12 @@
 #   --strict a learner failed);
 # 2 bad configuration or arguments; 3 stopped (Ctrl-C / SIGTERM);
 # 4 the run completed, but a learner failed during it, members (also of
-#   other hosts) were lost for part of it (hbf-sim exit code 4, the status
-#   says which), the logger died (the log is incomplete), or a process
-#   exited with an error after it (e.g. a learner whose final checkpoint
-#   could not be written); said on stderr and at the end of summary.txt.
+#   other hosts) were lost for part of it or a real-time run skipped more
+#   ticks than run.max_skipped_ticks (hbf-sim exit code 4, the status says
+#   what), the logger died (the log is incomplete), or a process exited
+#   with an error after it (e.g. a learner whose final checkpoint could not
+#   be written: the status says so too); said on stderr and at the end of
+#   summary.txt.
 set -uo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -191,8 +193,8 @@ trap 'stopped=1' INT TERM
 
 # Why process NAME ended with exit code CODE: for a signal, which; else the
 # last line of its log that says "failed: " (each process prints one, e.g.
-# "[learner 3] failed: checkpoint failed: cannot write '...': No space left
-# on device"), or where to look.
+# "[learner 3] failed: final checkpoint could not be written: cannot write
+# '...': No space left on device"), or where to look.
 why() {
   local file line
   if [ "$2" -gt 128 ]; then echo "killed by signal $(($2 - 128))"; return; fi
@@ -204,6 +206,17 @@ why() {
   if [ -n "$line" ]; then echo "$line"; else echo "no reason in $file"; fi
 }
 declare -A exit_code_of=()  # NAME -> exit code, of those that failed
+# Why learner ROLE, which exited with CODE, failed, when the one thing that
+# failed was its final checkpoint (it took part in the run to its end):
+# what could not be written; "" for any other failure.
+final_checkpoint_failure() {
+  local line
+  line=$(why "$1" "$2")
+  case "$line" in
+    *"failed: final checkpoint could not be written: "*)
+      echo "${line##*"failed: final checkpoint could not be written: "}" ;;
+  esac
+}
 # Says MESSAGE on stderr and adds it to summary.txt, so that the summary
 # of a completed run tells what went wrong after the sim wrote it.
 note() {
@@ -263,6 +276,7 @@ peer_stopped=0
 logger_lost=""
 failed_members=()
 stopped_members=()
+late_failures=()  # NAME:CODE of processes that failed at their end
 # Stops the sim after SECONDS unless it ended by then (kill "$timer_pid").
 # The timer holds none of this script's output open: whoever reads it sees
 # its end when the script ends, not when the timer would have.
@@ -297,6 +311,12 @@ while [ -z "$sim_code" ]; do
           # member alone (then the run goes on without it and says so).
           echo "run_local.sh: $role was stopped (code 3); the run goes on without it unless the whole run is stopping" >&2
           stopped_members+=("${role#learner }")
+          continue
+        fi
+        if [ -n "$(final_checkpoint_failure "$role" "$code")" ]; then
+          # It ended on the run's end before hbf-sim did: a failure at its
+          # end, not during the run.
+          late_failures+=("$role:$code")
           continue
         fi
         echo "run_local.sh: $role exited with code $code (see its log); the run goes on without it" >&2
@@ -354,7 +374,7 @@ esac
 # The others end on the sim's run-end message; give them time to write,
 # then stop the logger (which never ends by itself).
 others_code=0
-late_failures=()
+[ "${#late_failures[@]}" -gt 0 ] && others_code=1
 plant_stopped=0
 for tick in $(seq 1 300); do
   alive=0
@@ -412,17 +432,40 @@ fi
 completed=0
 { [ "$sim_code" -eq 0 ] || [ "$sim_code" -eq 4 ]; } && completed=1
 if [ "$completed" -eq 1 ]; then
-  # The sim's summary was written before the others ended: add what failed.
+  # "completed, but ...": what hbf-sim saw (members lost for a while, ticks
+  # skipped), whether or not it counts against the run's exit code.
+  case "$(cat "$out/status" 2>/dev/null)" in
+    "completed, but "*) echo "run_local.sh: the run $(cat "$out/status" 2>/dev/null)" >&2 ;;
+  esac
+  # The sim's summary and status were written before the others ended: add
+  # what failed to both (scripts read the status).
+  incidents=()
   for failure in "${late_failures[@]}"; do
-    note "the run completed, but ${failure%:*} failed at its end: $(why "${failure%:*}" "${failure##*:}")"
+    name=${failure%:*} code=${failure##*:}
+    checkpoint=""
+    [[ "$name" == learner* ]] && checkpoint=$(final_checkpoint_failure "$name" "$code")
+    if [ -n "$checkpoint" ]; then
+      incidents+=("member ${name#learner }'s final checkpoint could not be written: $checkpoint")
+    else
+      incidents+=("$name failed at its end: $(why "$name" "$code")")
+    fi
   done
+  for incident in "${incidents[@]}"; do note "the run completed, but $incident"; done
+  if [ "${#incidents[@]}" -gt 0 ]; then
+    status=$(cat "$out/status" 2>/dev/null)
+    joined=$(printf '%s; ' "${incidents[@]}")
+    joined=${joined%; }
+    case "$status" in
+      "completed, but "*) write_status "$status; $joined" ;;
+      *) write_status "completed, but $joined" ;;
+    esac
+  fi
   [ -n "$logger_lost" ] && note "the run completed, but its log is incomplete: $logger_lost"
-  [ "$sim_code" -eq 4 ] && echo "run_local.sh: the run $(cat "$out/status" 2>/dev/null)" >&2
   if [ "${#failed_members[@]}" -gt 0 ]; then
     note "the run completed without member(s) ${failed_members[*]}"
     for m in "${failed_members[@]}"; do note "learner $m failed: $(why "learner $m" "${exit_code_of[learner $m]}")"; done
   fi
-  if [ "$sim_code" -eq 4 ] || [ -n "$logger_lost" ] || [ "${#failed_members[@]}" -gt 0 ]; then
+  if [ "$sim_code" -eq 4 ] || [ -n "$logger_lost" ] || [ "${#failed_members[@]}" -gt 0 ] || [ "${#incidents[@]}" -gt 0 ]; then
     exit 4
   fi
 fi

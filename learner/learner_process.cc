@@ -88,9 +88,10 @@ class LearnerProcess::Impl {
   void HandleInbox();
   void OnStep(const step_t& msg, int64_t received_us, int64_t backlog_through);
   void EndEpisode(const step_t& msg);
-  // Writes a checkpoint; on failure says so and returns the reason
-  // ("checkpoint failed: ..."), else "".
-  std::string Checkpoint(const std::string& path);
+  // Writes a checkpoint, `what` ("final checkpoint", "checkpoint TAG"); on
+  // failure says so and returns the reason ("final checkpoint could not be
+  // written: ..."), else "".
+  std::string Checkpoint(const std::string& path, const std::string& what);
   void UpdateSnapshot();
   void StartHeartbeat();
   void StopHeartbeat();
@@ -556,7 +557,8 @@ void LearnerProcess::Impl::EndEpisode(const step_t& msg) {
   }
 }
 
-std::string LearnerProcess::Impl::Checkpoint(const std::string& path) {
+std::string LearnerProcess::Impl::Checkpoint(const std::string& path,
+                                             const std::string& what) {
   try {
     if (trainer_) {
       // Between two updates, the training thread held meanwhile.
@@ -576,9 +578,9 @@ std::string LearnerProcess::Impl::Checkpoint(const std::string& path) {
                  path.c_str());
     return "";
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "[learner %d] checkpoint failed: %s\n",
-                 options_.member, e.what());
-    return std::string("checkpoint failed: ") + e.what();
+    const std::string failure = what + " could not be written: " + e.what();
+    std::fprintf(stderr, "[learner %d] %s\n", options_.member, failure.c_str());
+    return failure;
   }
 }
 
@@ -611,7 +613,8 @@ void LearnerProcess::Impl::Subscribe() {
                       options_.member, msg.tag.c_str());
         // A lost requested checkpoint fails this member at the end of the
         // run; until then it goes on learning and proposing.
-        const std::string failure = Checkpoint(config_.checkpoint_dir + name);
+        const std::string failure =
+            Checkpoint(config_.checkpoint_dir + name, "checkpoint " + msg.tag);
         if (checkpoint_failure_.empty()) checkpoint_failure_ = failure;
       });
 }
@@ -715,8 +718,8 @@ int LearnerProcess::Impl::Run() {
   if (trainer_) trainer_->Stop();  // after the update in progress
   // A checkpoint that could not be written loses the agent: a failure of
   // this member, also after a stop (unless it already failed otherwise).
-  const std::string failure =
-      Checkpoint(MemberCheckpointPath(config_, options_.member));
+  const std::string failure = Checkpoint(
+      MemberCheckpointPath(config_, options_.member), "final checkpoint");
   if (checkpoint_failure_.empty()) checkpoint_failure_ = failure;
   if (outcome.kind != Outcome::Kind::kFailed && !checkpoint_failure_.empty()) {
     outcome = Outcome::Failed(checkpoint_failure_);

@@ -6,6 +6,7 @@
 // that cannot be written is a failure of its member.
 #include <dirent.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -118,22 +119,33 @@ TEST(FullDiskTest, CheckpointsThatCannotBeWrittenFailTheirMembers) {
   // The run itself completed, but no member's agent was saved: not 0.
   EXPECT_EQ(code, 4) << output;
   ExpectNoAbort(output, run + "/logs");
-  EXPECT_EQ(ReadText(run + "/status"), "completed\n");
-  // Which member, which file, why: on stderr and in the summary. (A learner
-  // may end before hbf-sim does, then the script counts it among the
-  // members the run completed without; either way its line is quoted.)
+  // Which member, which file, why: on stderr, in the summary and in the
+  // status, as what it was: every member took part to the end, and its
+  // final checkpoint could not be written (never "the run completed
+  // without member(s) ...", whichever ended first, the learner or hbf-sim).
   const std::string summary = ReadText(run + "/summary.txt");
+  const std::string status = ReadText(run + "/status");
+  EXPECT_EQ(status.rfind("completed, but member ", 0), 0u) << status;
+  EXPECT_FALSE(Contains(output, "completed without member")) << output;
   for (int m = 0; m < 4; ++m) {
     char ckpt[64];
     std::snprintf(ckpt, sizeof(ckpt), "/checkpoints/member_%02d.ckpt", m);
-    const std::string why = "[learner " + std::to_string(m) +
-                            "] failed: checkpoint failed: cannot write '" +
-                            run + ckpt + "': No space left on device";
-    EXPECT_TRUE(Contains(output, "learner " + std::to_string(m) + " failed"))
-        << output;
+    const std::string cause =
+        "cannot write '" + run + ckpt + "': No space left on device";
+    const std::string why =
+        "[learner " + std::to_string(m) +
+        "] failed: final checkpoint could not be written: " + cause;
     EXPECT_TRUE(Contains(output, why)) << why << "\n" << output;
-    EXPECT_TRUE(Contains(summary, why)) << why << "\n" << summary;
+    const std::string incident =
+        "member " + std::to_string(m) +
+        "'s final checkpoint could not be written: " + cause;
+    EXPECT_TRUE(
+        Contains(summary, "[run_local.sh] the run completed, but " + incident))
+        << incident << "\n"
+        << summary;
+    EXPECT_TRUE(Contains(status, incident)) << incident << "\n" << status;
   }
+  EXPECT_EQ(std::count(status.begin(), status.end(), '\n'), 1) << status;
   for (const std::string& csv : FilesIn(run, ".csv")) ExpectWholeRows(csv);
 }
 
