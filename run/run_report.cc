@@ -49,8 +49,12 @@ std::string ProgressLine(const RunTally& tally, int64_t budget_steps,
                       : elapsed_s > 0 ? tally.learning_steps / elapsed_s
                                       : 0;
   const bool training = tally.learning_steps >= training_from;
+  // Once training started, only its own rate tells (none in its first
+  // second).
+  const bool known =
+      training && (std::isfinite(recent_rate) || training_from == 0);
   const double eta =
-      training && rate > 0 ? (budget_steps - tally.learning_steps) / rate : NAN;
+      known && rate > 0 ? (budget_steps - tally.learning_steps) / rate : NAN;
   const double done =
       budget_steps > 0
           ? std::min<double>(

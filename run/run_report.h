@@ -44,7 +44,8 @@ class StepRate {
 /// budget, episodes, the last test return, steps/s and the ETA, from the
 /// tally and the rate of StepRate (`recent_rate`, NaN: the mean since the
 /// start of the run); `training_from` > the steps done: training has not
-/// started yet, the ETA is not known.
+/// started yet, the ETA is not known (nor, with `training_from` > 0,
+/// before StepRate has a rate of the training steps).
 std::string ProgressLine(const RunTally& tally, int64_t budget_steps,
                          double elapsed_s, double recent_rate = NAN,
                          int64_t training_from = 0);

@@ -60,6 +60,13 @@ TEST(ProgressLineTest, BeforeTrainingStartsTheEtaIsNotKnownAndSaysWhy) {
                       "1000)"),
             std::string::npos)
       << line;
+  // Training has just started: the mean since the start (the fast steps
+  // before training) is no estimate.
+  tally.learning_steps = 1000;
+  const std::string started = ProgressLine(tally, 40000, 0.5, NAN, 1000);
+  EXPECT_NE(started.find("| 2000.0 steps/s | ETA ?"), std::string::npos)
+      << started;
+  EXPECT_EQ(started.find("training starts"), std::string::npos) << started;
 }
 
 }  // namespace
