@@ -324,6 +324,18 @@ def write_report(run_dirs, out_dir, window=stats.END_WINDOW, method="runs", plot
     return written
 
 
+def curve_caption(env, mode, group, series):
+    """The cell of a curves figure and its n, in one line: "pendulum ·
+    online · good group · 100000 steps · n = 3 runs per line"."""
+    budgets = sorted({r.get("steps") for _, runs in series for r in runs} - {""}, key=int)
+    counts = sorted({len(runs) for _, runs in series})
+    n = ("%d" % counts[0]) if len(counts) == 1 else "%d to %d" % (counts[0], counts[-1])
+    return " \u00b7 ".join([
+        env, "pre-learned" if mode == "prelearned" else "online", "%s group" % group,
+        "%s steps" % "/".join(budgets) if budgets else "? steps",
+        "n = %s runs per line" % n])
+
+
 def write_curves(reports, out_dir):
     """One PNG per (env, mode, group): a line per strategy (and the best single)."""
     try:
@@ -358,9 +370,12 @@ def write_curves(reports, out_dir):
                 rep.env, "pre-learned" if mode == "prelearned" else "online", group))
             ax.grid(True, alpha=0.3)
             ax.legend(loc="lower right", fontsize="small")
-            fig.tight_layout()
+            # What the figure is, for a copy without the report beside it.
+            caption = curve_caption(rep.env, mode, group, series)
+            fig.suptitle(caption, fontsize=8, color="0.3")
+            fig.tight_layout(rect=(0, 0, 1, 1 - 0.2 / 4.5))
             path = os.path.join(out_dir, "curves_%s_%s_%s.png" % (rep.env, mode, group))
-            fig.savefig(path, dpi=100, metadata={"Software": None})
+            fig.savefig(path, dpi=100, metadata={"Software": None, "Title": caption})
             plt.close(fig)
             written.append(path)
     return written

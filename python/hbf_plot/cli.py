@@ -1,6 +1,7 @@
 """The command line of hbf-plot."""
 
 import argparse
+import configparser
 import os
 import sys
 
@@ -95,13 +96,16 @@ def main(argv=None):
             continue
         try:
             fig = fig_def.draw(run, plt)
-        except ValueError as e:
+            caption = run.caption()
+            figures.add_caption(fig, caption)
+        except (ValueError, configparser.Error) as e:
             print("hbf-plot: error: %s: %s" % (fig_def.file, e),
                   file=sys.stderr)
             return 2
         path = os.path.join(out, fig_def.file)
         try:
-            fig.savefig(path, dpi=80)
+            # The caption is the PNG's Title too, for tools that read it.
+            fig.savefig(path, dpi=80, metadata={"Title": caption})
         except OSError as e:
             _remove(path)
             print("hbf-plot: failed: cannot write %s: %s"

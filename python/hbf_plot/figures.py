@@ -10,6 +10,7 @@ when its files are absent.
 """
 
 import collections
+import textwrap
 
 import numpy as np
 
@@ -25,6 +26,15 @@ def figure(file, needs, required=True):
                               (draw.__doc__ or file).strip().split("\n")[0]))
         return draw
     return register
+
+
+def add_caption(fig, caption):
+    """Puts the run's caption (RunFolder.caption()) above the figure's own
+    titles, wrapped to the figure's width, and makes room for it."""
+    width_in, height_in = fig.get_size_inches()
+    lines = textwrap.wrap(caption, width=int(width_in * 15)) or [""]
+    fig.suptitle("\n".join(lines), fontsize=8, color="0.3")
+    fig.tight_layout(rect=(0, 0, 1, 1 - (0.04 + 0.15 * len(lines)) / height_in))
 
 
 def _learning_steps_by_episode(run):

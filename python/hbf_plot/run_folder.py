@@ -1,8 +1,13 @@
 """Reading a run folder's CSV files for the figures."""
 
+import configparser
 import csv
 import math
 import os
+
+# config.ini's first line, when hbf-sim was given configuration files
+# (run/run_folder.h, kConfigFilesComment).
+CONFIG_FILES_COMMENT = "# configuration files:"
 
 
 class NotARunError(ValueError):
@@ -46,6 +51,63 @@ class RunFolder:
                     name[8:-4].isdigit()):
                 found.append((int(name[8:-4]), name))
         return sorted(found)
+
+    def config(self):
+        """config.ini as {section: {key: value}}."""
+        parser = configparser.ConfigParser(interpolation=None,
+                                           strict=False)
+        with open(self.file("config.ini")) as f:
+            parser.read_string(f.read(), source=self.file("config.ini"))
+        return {name: dict(parser[name]) for name in parser.sections()}
+
+    def config_files(self):
+        """The configuration files the run was started with, by base name
+        (config.ini's first line; [] for runs before it was written)."""
+        with open(self.file("config.ini")) as f:
+            first = f.readline().strip()
+        if not first.startswith(CONFIG_FILES_COMMENT):
+            return []
+        names = first[len(CONFIG_FILES_COMMENT):].split(" (then ")[0]
+        return [os.path.basename(n) for n in names.split()]
+
+    def caption(self):
+        """What the run is, in one line for every figure (a PNG copied
+        into a slide still says which run it shows): the environment, the
+        configuration files (or a campaign cell's group), the strategy,
+        the members, the seed, the budget, the mode and the run id."""
+        config = self.config()
+        run = config.get("run", {})
+        parts = [run.get("env", "?")]
+        files = self.config_files()
+        if files:
+            parts.append("+".join(files))
+        cell = self._cell()
+        if cell.get("group"):
+            parts.append("%s group" % cell["group"])
+        parts.append(config.get("arbiter", {}).get("strategy", "?"))
+        parts.append("%s members" % run.get("members", "?"))
+        parts.append("seed %s" % run.get("seed", "?"))
+        parts.append("%s steps" % run.get("steps", "?"))
+        if run.get("mode") == "realtime":
+            parts.append("real time: period %s ms, deadline %s ms, time "
+                         "scale %s" % (run.get("control_period_ms", "?"),
+                                       run.get("action_deadline_ms", "?"),
+                                       run.get("time_scale", "1")))
+        else:
+            parts.append(run.get("mode", "lockstep"))
+        parts.append("run %s" % run.get("run_id", "?"))
+        return " \u00b7 ".join(parts)
+
+    def _cell(self):
+        """A campaign cell's cell.txt (hbf-exp) as a dict; {} without one."""
+        if not self.has("cell.txt"):
+            return {}
+        cell = {}
+        with open(self.file("cell.txt")) as f:
+            for line in f:
+                key, _, value = line.partition("=")
+                cell[key.strip()] = value.strip()
+        return cell
 
     def table(self, name, text=()):
         """The CSV file `name` as a dict column -> list of floats ("true"

@@ -6,14 +6,39 @@ a run and a file it cannot read."""
 import os
 import shutil
 import subprocess
+import struct
+import sys
 import tempfile
 import unittest
+import zlib
 
 from real_run import ROOT, make_run
 
 HBF_PLOT = os.path.join(ROOT, "python", "hbf-plot")
 FIGURES = ["returns.png", "active_share.png", "scores.png", "members.png"]
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_text(path):
+    """The text chunks (tEXt, iTXt) of the PNG file `path`, {key: text}."""
+    with open(path, "rb") as f:
+        data = f.read()
+    texts, pos = {}, 8
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"tEXt":
+            key, _, text = body.partition(b"\0")
+            texts[key.decode("latin-1")] = text.decode("latin-1")
+        elif kind == b"iTXt":
+            key, _, rest = body.partition(b"\0")
+            compressed, rest = rest[0], rest[2:]
+            _, _, rest = rest.partition(b"\0")  # language
+            _, _, text = rest.partition(b"\0")  # translated keyword
+            texts[key.decode("utf-8")] = (zlib.decompress(text) if compressed
+                                          else text).decode("utf-8")
+        pos += 12 + length
+    return texts
 
 
 def plot(*args):
@@ -53,6 +78,32 @@ class HbfPlotTest(unittest.TestCase):
         self.assertIn("run_local.sh: figures: " + " ".join(
             os.path.join(self.run_dir, f) for f in FIGURES),
             self.script_output)
+
+    def test_every_figure_says_which_run_it_shows(self):
+        # A PNG copied into a slide or a chat still names the run: its
+        # title line, which is also its PNG Title.
+        expected = ["pendulum", "pendulum.ini", "DC-ED-DC", "4 members",
+                    "seed 1", "600 steps", "lockstep", "run 922"]
+        for name in FIGURES:
+            title = png_text(os.path.join(self.run_dir, name)).get("Title", "")
+            for words in expected:
+                self.assertIn(words, title, name)
+        # The title drawn is the same caption.
+        sys.path.insert(0, os.path.join(ROOT, "python"))
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from hbf_plot import figures
+        from hbf_plot.run_folder import RunFolder
+        run = RunFolder(self.run_dir)
+        caption = run.caption()
+        fig = figures.draw_returns(run, plt)
+        figures.add_caption(fig, caption)
+        drawn = fig._suptitle.get_text().replace("\n", " ")
+        plt.close(fig)
+        self.assertEqual(drawn, caption)
+        for words in expected:
+            self.assertIn(words, drawn)
 
     def test_on_demand_it_redraws_them_and_names_them_once(self):
         for name in FIGURES:
