@@ -411,12 +411,7 @@ void ArbiterProcess::Impl::Subscribe() {
 }
 
 int ArbiterProcess::Impl::Run() {
-  bus_ = std::make_unique<LcmBus>(options_.lcm_url,
-                                  options_.recv_buf_size > 0
-                                      ? options_.recv_buf_size
-                                      : kDefaultReceiveBufferBytes);
-  ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
-                  "[arbiter]");
+  bus_ = OpenBus(options_.bus, "[arbiter]");
   JoinRun();
   if (!joined_) return kExitStopped;
   Subscribe();

@@ -4,15 +4,14 @@
 #include <memory>
 #include <string>
 
+#include "common/bus_params.h"
+
 namespace hbf {
 
 /// What hbf-arbiter is told on its command line; the rest (strategy, ensemble
 /// size, bounds, deadlines) comes from the run's announcement.
 struct ArbiterOptions {
-  std::string lcm_url;        // must match the sim's
-  std::string key_file;       // the run key ("" = none; docs/security.md)
-  bool insecure = false;      // ttl=1 without a key, explicitly
-  int recv_buf_size = 0;      // 0 = hbf's default
+  BusParams bus;              // the run's bus: URL, run key, receive buffer
   int64_t run_id = 0;         // 0 = join the first run announced
   std::string out;            // folder for arbiter files ("" = run.out)
   double join_timeout_s = 0;  // 0 = wait for a run forever

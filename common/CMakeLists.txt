@@ -19,6 +19,7 @@ endif()
 configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
 
 add_library(hbf_base STATIC
+  command_line.cc
   config_key.cc
   files.cc
   huge_pages.cc
@@ -40,6 +41,7 @@ target_link_libraries(hbf_base PUBLIC Eigen3::Eigen Boost::program_options
 add_library(hbf_bus STATIC
   channel_filter.cc
   direct_receiver.cc
+  bus_params.cc
   lcm_bus.cc
   message_auth.cc)
 # The bus checks every message against its generated wire layout

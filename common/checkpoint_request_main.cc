@@ -10,11 +10,12 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/bus_params.h"
 #include "common/channels.h"
 #include "common/clock.h"
+#include "common/command_line.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
-#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "hbf/checkpoint_request_t.hpp"
 
@@ -22,38 +23,22 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return hbf::RunMain("hbf-checkpoint", [&]() -> int {
-    std::string url, tag, key_file;
-    bool insecure = false;
+    std::string tag;
+    hbf::BusParams bus_params;
     int64_t run_id = 0;
     int member = -1;
     po::options_description description(
         "hbf-checkpoint: asks learners of a run to checkpoint now.\noptions");
-    description.add_options()("help,h", "print this help")(
-        "lcm-url",
-        po::value<std::string>(&url)->default_value(hbf::kDefaultLcmUrl),
-        "LCM URL of the run")(
-        "key-file", po::value<std::string>(&key_file),
-        "run key file (hbf-keygen FILE; required for ttl=1 unless --insecure)")(
-        "insecure", po::bool_switch(&insecure),
-        "run a ttl=1 URL without a key (isolated networks only; warns)")(
-        "run-id", po::value<int64_t>(&run_id)->required(), "run addressed")(
+    description.add_options()("help,h", "print this help");
+    hbf::AddBusOptions(&description, &bus_params, "LCM URL of the run", false);
+    description.add_options()("run-id", po::value<int64_t>(&run_id)->required(),
+                              "run addressed")(
         "member", po::value<int>(&member)->default_value(-1),
         "member addressed (-1 = all)")(
         "tag", po::value<std::string>(&tag)->default_value("request"),
         "file-name tag: letters, digits, '-' and '_'");
-    po::variables_map vm;
-    try {
-      po::store(po::parse_command_line(argc, argv, description), vm);
-      if (vm.count("help") != 0) {
-        std::cout << description;
-        return hbf::kExitOk;
-      }
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw hbf::ConfigError(std::string("command line: ") + e.what());
-    }
-    hbf::ValidateLcmUrl(url);
-    hbf::ResolveRunKey(url, key_file, insecure);  // before the bus starts
+    if (!hbf::ParseCommandLine(argc, argv, description)) return hbf::kExitOk;
+    hbf::CheckBusParams(bus_params);  // before the bus starts
     if (member < -1 || member >= hbf::kMaxMembers) {
       throw hbf::ConfigError("--member " + std::to_string(member) +
                              ": accepted -1 (all) or 0.." +
@@ -66,8 +51,8 @@ int main(int argc, char** argv) {
       throw hbf::ConfigError("--tag '" + tag +
                              "': letters, digits, '-' and '_' only");
     }
-    hbf::LcmBus bus(url);
-    hbf::ConfigureRunKey(&bus, key_file, insecure, "[hbf-checkpoint]");
+    const std::unique_ptr<hbf::LcmBus> bus =
+        hbf::OpenBus(bus_params, "[hbf-checkpoint]");
     hbf::checkpoint_request_t request{};
     request.utime = hbf::WallMicros();  // the learners' duplicate filter
     request.run_id = run_id;
@@ -75,7 +60,7 @@ int main(int argc, char** argv) {
     request.tag = tag;
     // Sent three times: LCM may lose one; the learners act once per utime.
     for (int i = 0; i < 3; ++i) {
-      bus.Publish(hbf::kCheckpointChannel, request);
+      bus->Publish(hbf::kCheckpointChannel, request);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return hbf::kExitOk;

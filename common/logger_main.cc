@@ -18,10 +18,11 @@
 #include <boost/program_options.hpp>
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/bus_params.h"
 #include "common/clock.h"
+#include "common/command_line.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
-#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "common/signals.h"
 
@@ -29,43 +30,28 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return hbf::RunMain("hbf-logger", [&]() -> int {
-    std::string url, output, channels, key_file;
-    bool insecure = false;
+    std::string output, channels;
+    hbf::BusParams bus_params;
     po::options_description description(
         "hbf-logger: records every LCM channel into an LCM log file.\noptions");
-    description.add_options()("help,h", "print this help")(
-        "lcm-url",
-        po::value<std::string>(&url)->default_value(hbf::kDefaultLcmUrl),
-        "LCM URL to record")(
-        "key-file", po::value<std::string>(&key_file),
-        "run key file: record only authenticated messages (required for "
-        "ttl=1 unless --insecure)")(
-        "insecure", po::bool_switch(&insecure),
-        "run a ttl=1 URL without a key (isolated networks only; warns)")(
-        "output", po::value<std::string>(&output)->required(),
-        "log file to write (overwritten)")(
+    description.add_options()("help,h", "print this help");
+    // With a key file it records only authenticated messages.
+    hbf::AddBusOptions(&description, &bus_params, "LCM URL to record", false);
+    description.add_options()("output",
+                              po::value<std::string>(&output)->required(),
+                              "log file to write (overwritten)")(
         "channels", po::value<std::string>(&channels)->default_value(".*"),
         "channels to record (LCM regular expression)");
-    po::variables_map vm;
-    try {
-      po::store(po::parse_command_line(argc, argv, description), vm);
-      if (vm.count("help") != 0) {
-        std::cout << description;
-        return hbf::kExitOk;
-      }
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw hbf::ConfigError(std::string("command line: ") + e.what());
-    }
-    hbf::ValidateLcmUrl(url);
-    hbf::ResolveRunKey(url, key_file, insecure);  // before the log exists
+    if (!hbf::ParseCommandLine(argc, argv, description)) return hbf::kExitOk;
+    hbf::CheckBusParams(bus_params);  // before the log exists
     lcm::LogFile log(output, "w");
     if (!log.good()) {
       throw std::invalid_argument("cannot write log file '" + output + "'");
     }
     hbf::InstallStopHandlers();
-    hbf::LcmBus bus(url);
-    hbf::ConfigureRunKey(&bus, key_file, insecure, "[hbf-logger]");
+    const std::unique_ptr<hbf::LcmBus> owned_bus =
+        hbf::OpenBus(bus_params, "[hbf-logger]");
+    hbf::LcmBus& bus = *owned_bus;
     int64_t events = 0;
     int64_t bytes = 0;
     bus.SubscribeRaw(channels, [&](const lcm::ReceiveBuffer& buffer,
@@ -82,8 +68,8 @@ int main(int argc, char** argv) {
       events++;
       bytes += buffer.data_size;
     });
-    std::fprintf(stderr, "[logger] recording %s into %s\n", url.c_str(),
-                 output.c_str());
+    std::fprintf(stderr, "[logger] recording %s into %s\n",
+                 bus_params.lcm_url.c_str(), output.c_str());
     int64_t last_flush = hbf::MonotonicMicros();
     while (!hbf::StopRequested()) {
       bus.HandleTimeout(100);

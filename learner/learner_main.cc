@@ -5,10 +5,11 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/bus_params.h"
 #include "common/channels.h"
+#include "common/command_line.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
-#include "common/run_key_policy.h"
 #include "common/settings.h"
 #include "common/signals.h"
 #include "learner/learner_process.h"
@@ -24,17 +25,9 @@ int main(int argc, char** argv) {
         "([ddpg] and [member.N]).\noptions");
     description.add_options()("help,h", "print this help")(
         "member", po::value<int>(&options.member)->required(),
-        "member id, 0..N-1")("lcm-url",
-                             po::value<std::string>(&options.lcm_url)
-                                 ->default_value(hbf::kDefaultLcmUrl),
-                             "LCM URL of the run")(
-        "key-file", po::value<std::string>(&options.key_file),
-        "run key file (hbf-keygen FILE; required for ttl=1 unless --insecure)")(
-        "insecure", po::bool_switch(&options.insecure),
-        "run a ttl=1 URL without a key (isolated networks only; warns)")(
-        "recv-buf-size",
-        po::value<int>(&options.recv_buf_size)->default_value(0),
-        "udpm receive buffer, bytes (0 = default)")(
+        "member id, 0..N-1");
+    hbf::AddBusOptions(&description, &options.bus, "LCM URL of the run");
+    description.add_options()(
         "run-id", po::value<int64_t>(&options.run_id)->default_value(0),
         "run to join (0 = the first announced)")(
         "out", po::value<std::string>(&options.out)->default_value(""),
@@ -49,25 +42,14 @@ int main(int argc, char** argv) {
         po::value<double>(&options.rejoin_timeout_s)->default_value(-1),
         "seconds to wait for a lost sim to come back before giving up "
         "(negative = the run's learner.rejoin_timeout_s)");
-    po::variables_map vm;
-    try {
-      po::store(po::parse_command_line(argc, argv, description), vm);
-      if (vm.count("help") != 0) {
-        std::cout << description;
-        return hbf::kExitOk;
-      }
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw hbf::ConfigError(std::string("command line: ") + e.what());
-    }
+    if (!hbf::ParseCommandLine(argc, argv, description)) return hbf::kExitOk;
     if (options.member < 0 || options.member >= hbf::kMaxMembers) {
       throw hbf::ConfigError("--member " + std::to_string(options.member) +
                              ": accepted 0.." +
                              std::to_string(hbf::kMaxMembers - 1));
     }
-    hbf::ValidateLcmUrl(options.lcm_url);
-    // The key file and the ttl=1 policy, before anything starts.
-    hbf::ResolveRunKey(options.lcm_url, options.key_file, options.insecure);
+    // The URL, the key file and the ttl=1 policy, before anything starts.
+    hbf::CheckBusParams(options.bus);
     hbf::InstallStopHandlers();
     hbf::LearnerProcess learner(options);
     return learner.Run();

@@ -620,12 +620,8 @@ void LearnerProcess::Impl::Subscribe() {
 }
 
 int LearnerProcess::Impl::Run() {
-  bus_ = std::make_unique<LcmBus>(options_.lcm_url,
-                                  options_.recv_buf_size > 0
-                                      ? options_.recv_buf_size
-                                      : kDefaultReceiveBufferBytes);
-  ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
-                  "[learner " + std::to_string(options_.member) + "]");
+  bus_ = OpenBus(options_.bus,
+                 "[learner " + std::to_string(options_.member) + "]");
   JoinRun();
   if (!joined_) return kExitStopped;
   if (!ClaimMember()) return kExitStopped;

@@ -4,15 +4,14 @@
 #include <memory>
 #include <string>
 
+#include "common/bus_params.h"
+
 namespace hbf {
 
 /// What hbf-learner is told on its command line; its hyperparameters come
 /// from the run's announcement ([ddpg] and [member.N] of the config).
 struct LearnerOptions {
-  std::string lcm_url;        // must match the sim's
-  std::string key_file;       // the run key ("" = none; docs/security.md)
-  bool insecure = false;      // ttl=1 without a key, explicitly
-  int recv_buf_size = 0;      // 0 = hbf's default
+  BusParams bus;              // the run's bus: URL, run key, receive buffer
   int member = -1;            // member id, 0..N-1
   int64_t run_id = 0;         // 0 = join the first run announced
   std::string out;            // folder for learner files ("" = run.out)

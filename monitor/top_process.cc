@@ -30,8 +30,8 @@ void Feed(LcmBus* bus, const std::string& channel, MonitorState* state,
 
 int RunTop(const TopOptions& options) {
   InstallStopHandlers();
-  LcmBus bus(options.url);
-  ConfigureRunKey(&bus, options.key_file, options.insecure, "[hbf-top]");
+  const std::unique_ptr<LcmBus> owned_bus = OpenBus(options.bus, "[hbf-top]");
+  LcmBus& bus = *owned_bus;
   MonitorState state(options.run_id);
   Feed(&bus, kRunChannel, &state, &MonitorState::OnAnnounce);
   Feed(&bus, kActionChannel, &state, &MonitorState::OnAction);
@@ -51,7 +51,7 @@ int RunTop(const TopOptions& options) {
     const int64_t now = MonotonicMicros();
     if (now >= next_frame) {
       ScreenContext context;
-      context.url = options.url;
+      context.url = options.bus.lcm_url;
       context.width = terminal.columns();
       terminal.Draw(DrawScreen(state.View(now), context));
       next_frame = now + interval_us;

@@ -6,9 +6,10 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/bus_params.h"
+#include "common/command_line.h"
 #include "common/lcm_url.h"
 #include "common/process_main.h"
-#include "common/run_key_policy.h"
 #include "common/signals.h"
 #include "plant/environment_plant.h"
 #include "plant/plant_server.h"
@@ -23,8 +24,7 @@ int main(int argc, char** argv) {
         "hbf-sim with run.env = external (docs/plants.md).\nOptions");
     std::string env_name;
     std::string name;
-    std::string url;
-    std::string key_file;
+    hbf::PlantServerOptions options;
     std::string model;
     double sim_timeout_s = 10;
     desc.add_options()                 //
@@ -35,12 +35,6 @@ int main(int argc, char** argv) {
         ("name", po::value<std::string>(&name),
          "plant name announced (default: the environment's; hbf-sim's "
          "plant.name picks a plant by it)")  //
-        ("lcm-url",
-         po::value<std::string>(&url)->default_value(hbf::kDefaultLcmUrl),
-         "LCM URL of the run")  //
-        ("key-file", po::value<std::string>(&key_file),
-         "run key file (hbf-keygen), as the run's lcm.key_file")  //
-        ("insecure", po::bool_switch(), "ttl=1 without a key")    //
         ("serve", po::bool_switch(),
          "serve run after run (default: exit after the first run ends)")  //
         ("sim-timeout-s", po::value<double>(&sim_timeout_s)->default_value(10),
@@ -51,17 +45,9 @@ int main(int argc, char** argv) {
          "half-cheetah MJCF file (default: the shipped model)")  //
         ("no-realtime-priority", po::bool_switch(),
          "do not ask for SCHED_FIFO for the tick loop");
+    hbf::AddBusOptions(&desc, &options.bus, "LCM URL of the run", false);
     po::variables_map vm;
-    try {
-      po::store(po::parse_command_line(argc, argv, desc), vm);
-      po::notify(vm);
-    } catch (const po::error& e) {
-      throw std::invalid_argument(e.what());
-    }
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return hbf::kExitOk;
-    }
+    if (!hbf::ParseCommandLine(argc, argv, desc, &vm)) return hbf::kExitOk;
     if (env_name.empty()) throw std::invalid_argument("missing option --env");
     if (!(sim_timeout_s > 0)) {
       throw std::invalid_argument("--sim-timeout-s must be positive");
@@ -69,14 +55,10 @@ int main(int argc, char** argv) {
     hbf::EnvOptions env_options;
     env_options.grl_compat = vm["grl-compat"].as<bool>();
     env_options.half_cheetah_model = model;
-    hbf::PlantServerOptions options;
-    options.lcm_url = url;
-    options.key_file = key_file;
-    options.insecure = vm["insecure"].as<bool>();
     options.serve_one_run = !vm["serve"].as<bool>();
     options.sim_timeout_s = sim_timeout_s;
     options.realtime_priority = !vm["no-realtime-priority"].as<bool>();
-    hbf::ResolveRunKey(options.lcm_url, options.key_file, options.insecure);
+    hbf::CheckBusParams(options.bus);
     hbf::EnvironmentPlant plant(hbf::MakeEnvironment(env_name, env_options),
                                 name);
     hbf::InstallStopHandlers();

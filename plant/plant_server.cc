@@ -323,9 +323,7 @@ int PlantServer::Impl::Run() {
     safe_action_[i] = std::min(std::max(0.0, description_.action_min[i]),
                                description_.action_max[i]);
   }
-  bus_ = std::make_unique<LcmBus>(options_.lcm_url);
-  ConfigureRunKey(bus_.get(), options_.key_file, options_.insecure,
-                  options_.log_prefix);
+  bus_ = OpenBus(options_.bus, options_.log_prefix);
   // The command is the control path: read by this thread itself.
   bus_->SubscribeDirect<plant_command_t>(
       kPlantCommandChannel,

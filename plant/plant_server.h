@@ -4,14 +4,14 @@
 #include <memory>
 #include <string>
 
+#include "common/bus_params.h"
+
 #include "plant/plant.h"
 
 namespace hbf {
 
 struct PlantServerOptions {
-  std::string lcm_url;        // the run's LCM URL
-  std::string key_file;       // run key ("" = none; ttl=1 needs one)
-  bool insecure = false;      // ttl=1 without a key
+  BusParams bus;              // the run's bus: URL, run key, receive buffer
   bool serve_one_run = true;  // exit after the first run's stop
   // A bound run whose sim (HBF_RUN) is silent for this long is over.
   double sim_timeout_s = 10;

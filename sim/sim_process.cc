@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/bus_params.h"
 #include "common/channels.h"
 #include "common/clock.h"
 #include "common/files.h"
@@ -937,8 +938,9 @@ int SimProcess::Impl::Run() {
             ? MakeProcessRealtime(kSimFifoPriority).what
             : std::string("normal priority (run.realtime_priority = false)");
   }
-  bus_ = std::make_unique<LcmBus>(config_.lcm_url, config_.recv_buf_size);
-  ConfigureRunKey(bus_.get(), config_.key_file, config_.insecure, "[sim]");
+  bus_ = OpenBus(BusParams{config_.lcm_url, config_.key_file, config_.insecure,
+                           config_.recv_buf_size},
+                 "[sim]");
   bus_->SetRunFilter(config_.run_id);
   if (config_.external_plant()) {
     if (!JoinPlant()) return kExitFailure;
