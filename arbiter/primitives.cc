@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "arbiter/check.h"
+#include "common/check.h"
 
 namespace hbf {
 namespace {
@@ -22,8 +22,8 @@ void RunDataCenter(const ActionMatrix& actions, const std::vector<int>& ids,
                    PrimitiveWorkspace* workspace,
                    Eigen::Ref<Eigen::VectorXd> out,
                    std::vector<int>* removal_order) {
-  HBF_ARBITER_CHECK(!ids.empty());
-  HBF_ARBITER_CHECK(out.size() == actions.cols());
+  HBF_CHECK(!ids.empty());
+  HBF_CHECK(out.size() == actions.cols());
   const int k = static_cast<int>(actions.cols());
   std::vector<int>& remaining = workspace->remaining;
   remaining.assign(ids.begin(), ids.end());
@@ -43,7 +43,7 @@ void RunDataCenter(const ActionMatrix& actions, const std::vector<int>& ids,
         farthest_pos = pos;
       }
     }
-    HBF_ARBITER_CHECK(farthest_pos >= 0);
+    HBF_CHECK(farthest_pos >= 0);
     if (removal_order != nullptr) {
       removal_order->push_back(remaining[farthest_pos]);
     }
@@ -63,8 +63,8 @@ PrimitiveWorkspace::PrimitiveWorkspace(int num_members, int action_dim)
 
 void MeanAction(const ActionMatrix& actions, const std::vector<int>& ids,
                 Eigen::Ref<Eigen::VectorXd> out) {
-  HBF_ARBITER_CHECK(!ids.empty());
-  HBF_ARBITER_CHECK(out.size() == actions.cols());
+  HBF_CHECK(!ids.empty());
+  HBF_CHECK(out.size() == actions.cols());
   const int k = static_cast<int>(actions.cols());
   const double inv = 1.0 / static_cast<double>(ids.size());
   for (int l = 0; l < k; ++l) {
@@ -94,9 +94,8 @@ void NormaliseActions(const ActionMatrix& actions, const std::vector<int>& ids,
                       const Eigen::VectorXd& action_max,
                       ActionMatrix* normalised) {
   const int k = static_cast<int>(actions.cols());
-  HBF_ARBITER_CHECK(action_min.size() == k && action_max.size() == k);
-  HBF_ARBITER_CHECK(normalised->rows() == actions.rows() &&
-                    normalised->cols() == k);
+  HBF_CHECK(action_min.size() == k && action_max.size() == k);
+  HBF_CHECK(normalised->rows() == actions.rows() && normalised->cols() == k);
   for (int id : ids) {
     for (int l = 0; l < k; ++l) {
       const double width = action_max[l] - action_min[l];
@@ -108,8 +107,8 @@ void NormaliseActions(const ActionMatrix& actions, const std::vector<int>& ids,
 
 void Densities(const ActionMatrix& normalised, const std::vector<int>& ids,
                double radius, Eigen::Ref<Eigen::VectorXd> density) {
-  HBF_ARBITER_CHECK(radius > 0.0);
-  HBF_ARBITER_CHECK(density.size() == normalised.rows());
+  HBF_CHECK(radius > 0.0);
+  HBF_CHECK(density.size() == normalised.rows());
   const int k = static_cast<int>(normalised.cols());
   const double inv_r2 = 1.0 / (radius * radius);
   for (int i : ids) {
@@ -125,7 +124,7 @@ void Densities(const ActionMatrix& normalised, const std::vector<int>& ids,
 
 int ArgMaxLowestId(const Eigen::Ref<const Eigen::VectorXd>& values,
                    const std::vector<int>& ids) {
-  HBF_ARBITER_CHECK(!ids.empty());
+  HBF_CHECK(!ids.empty());
   int best = ids[0];
   for (int id : ids) {
     if (values[id] > values[best] ||
@@ -147,8 +146,8 @@ void SquaredDistanceScores(const ActionMatrix& actions,
                            const Eigen::Ref<const Eigen::VectorXd>& center,
                            Eigen::Ref<Eigen::VectorXd> scores) {
   const int k = static_cast<int>(actions.cols());
-  HBF_ARBITER_CHECK(center.size() == k);
-  HBF_ARBITER_CHECK(scores.size() == actions.rows());
+  HBF_CHECK(center.size() == k);
+  HBF_CHECK(scores.size() == actions.rows());
   for (int id : ids) {
     scores[id] = -SquaredDistance(actions.row(id).data(), center.data(), k);
   }
@@ -159,9 +158,9 @@ void DataCenterRankingWeights(const ActionMatrix& actions,
                               int num_members, PrimitiveWorkspace* workspace,
                               std::vector<int>* removal_order,
                               Eigen::Ref<Eigen::VectorXd> weights) {
-  HBF_ARBITER_CHECK(removal_order != nullptr);
-  HBF_ARBITER_CHECK(weights.size() == actions.rows());
-  HBF_ARBITER_CHECK(static_cast<int>(ids.size()) <= num_members);
+  HBF_CHECK(removal_order != nullptr);
+  HBF_CHECK(weights.size() == actions.rows());
+  HBF_CHECK(static_cast<int>(ids.size()) <= num_members);
   RunDataCenter(actions, ids, workspace, workspace->mean, removal_order);
   const double start = 1.0 + delta * static_cast<double>(num_members - 1);
   for (int id : ids) weights[id] = start;
@@ -177,7 +176,7 @@ void DataCenterRankingWeights(const ActionMatrix& actions,
 void UpdateMovingAverage(const Eigen::Ref<const Eigen::VectorXd>& scores,
                          const std::vector<int>& ids, double alpha,
                          Eigen::Ref<Eigen::VectorXd> moving_average) {
-  HBF_ARBITER_CHECK(scores.size() == moving_average.size());
+  HBF_CHECK(scores.size() == moving_average.size());
   for (int id : ids) {
     moving_average[id] =
         alpha * scores[id] + (1.0 - alpha) * moving_average[id];
@@ -185,7 +184,7 @@ void UpdateMovingAverage(const Eigen::Ref<const Eigen::VectorXd>& scores,
 }
 
 int ActiveSetSize(int num_members, int num_usable, double percentile) {
-  HBF_ARBITER_CHECK(num_usable >= 0 && num_usable <= num_members);
+  HBF_CHECK(num_usable >= 0 && num_usable <= num_members);
   if (num_usable == 0) return 0;
   const double exact = static_cast<double>(num_members) * percentile;
   int count = static_cast<int>(std::floor(exact * (1.0 + 1e-9)));
@@ -197,7 +196,7 @@ int ActiveSetSize(int num_members, int num_usable, double percentile) {
 void SelectActive(const Eigen::Ref<const Eigen::VectorXd>& moving_average,
                   const std::vector<int>& ids, int count,
                   std::vector<int>* active) {
-  HBF_ARBITER_CHECK(count >= 0 && count <= static_cast<int>(ids.size()));
+  HBF_CHECK(count >= 0 && count <= static_cast<int>(ids.size()));
   active->assign(ids.begin(), ids.end());
   // Insertion sort by (MA descending, id ascending): N <= 64, no allocation.
   auto before = [&moving_average](int a, int b) {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "arbiter/check.h"
+#include "common/check.h"
 
 namespace hbf {
 namespace {
@@ -196,7 +196,7 @@ void Strategy::ComputeScores() {
                         .transpose();
           break;
         case CenterKind::kNone:
-          HBF_ARBITER_CHECK(false);  // ruled out by validation
+          HBF_CHECK(false);  // ruled out by validation
       }
       SquaredDistanceScores(actions_, usable_, center_, d.score);
       break;
