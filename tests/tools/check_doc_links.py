@@ -13,7 +13,10 @@ else every file below SOURCE_DIR outside build folders):
 3. no text file cites the notes that hbf was built from but does not ship
    (their file names are listed in FORBIDDEN below), a path of the machine
    hbf was developed on, or the helper scripts of those notes. Facts are
-   cited from docs/ or from their primary source (docs/sources.md).
+   cited from docs/ or from their primary source (docs/sources.md);
+4. the README's index (its "## Documentation" section) links every
+   Markdown file of docs/ and the benchmark record, so that a newcomer
+   finds each from the README.
 
 Prints one line per problem (file:line: what) and exits 1 if there is any,
 0 otherwise.
@@ -131,7 +134,24 @@ def check(root):
                 if not os.path.exists(resolved):
                     problems.append("%s:%d: link to a missing file: %s" %
                                     (rel, n, target))
+    problems += check_readme_index(root)
     return problems
+
+
+def check_readme_index(root):
+    """Rule 4: every doc is in the README's index."""
+    text = read_text(os.path.join(root, "README.md")) or ""
+    section = text.split("## Documentation", 1)
+    if len(section) < 2:
+        return ["README.md: no '## Documentation' section (the index)"]
+    index = section[1].split("\n## ", 1)[0]
+    linked = {os.path.normpath(m.group(1).split("#", 1)[0])
+              for m in INLINE_LINK.finditer(index)}
+    expected = [rel for rel in repository_files(root)
+                if (rel.startswith("docs/") and rel.count("/") == 1 and
+                    rel.endswith(".md")) or rel == "tests/benchmark/RESULTS.md"]
+    return ["README.md: the index ('## Documentation') does not link %s" % rel
+            for rel in expected if rel not in linked]
 
 
 def main():
