@@ -4,15 +4,19 @@ include(GoogleTest)
 find_package(GTest REQUIRED)
 
 # hbf_test(<name> SOURCES <files> LIBS <libs> [LABELS <labels>] [TIMEOUT <s>]
-#          [NETNS] [SERIAL])
+#          [NETNS] [SERIAL] [TIMING])
 # Builds one gtest executable and registers every test in it with ctest.
 # NETNS runs each test (and the discovery) inside a private network namespace
 # (tests/tools/run_in_netns.sh): use it for every test that opens udpm
 # sockets or starts processes. SERIAL runs each test alone (RUN_SERIAL): a
 # real-time run whose figures must not share the machine with other tests.
+# TIMING marks a test that depends on wall-clock timing or an idle machine:
+# the label `timing`, which launch_scripts/test.sh runs after all others,
+# one at a time; and a resource lock, so that a plain `ctest -j` never runs
+# two of them together either.
 set(HBF_NETNS_WRAPPER "${CMAKE_CURRENT_SOURCE_DIR}/tools/run_in_netns.sh")
 function(hbf_test name)
-  cmake_parse_arguments(ARG "NETNS;SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS"
+  cmake_parse_arguments(ARG "NETNS;SERIAL;TIMING" "TIMEOUT" "SOURCES;LIBS;LABELS"
                         ${ARGN})
   if(NOT ARG_SOURCES)
     set(ARG_SOURCES "${name}.cc")
@@ -33,11 +37,26 @@ function(hbf_test name)
   if(ARG_SERIAL)
     set(serial TRUE)
   endif()
+  set(timing_properties "")
+  if(ARG_TIMING)
+    list(APPEND ARG_LABELS timing)
+    set(timing_properties RESOURCE_LOCK timing)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
-               RUN_SERIAL ${serial}
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+               RUN_SERIAL ${serial} ${timing_properties}
     DISCOVERY_TIMEOUT 60)
+  # The labels, set by a script that ctest reads after the discovered tests
+  # (${name}_TESTS): CMake 3.25's gtest_discover_tests passes a list
+  # property through as separate words, so that every label after the first
+  # became a property of its own and `ctest -L` missed them.
+  set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_script}"
+       "if(${name}_TESTS)\n"
+       "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n"
+       "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
 endfunction()
 
 # Every process a whole-run test may start (tests/integration, tests/plant,

@@ -14,13 +14,14 @@ add_dependencies(learning_test ${HBF_PROCESS_TARGETS})
 hbf_test(offline_replay_run_test LIBS hbf_bus NETNS TIMEOUT 180
          LABELS integration)
 add_dependencies(offline_replay_run_test ${HBF_PROCESS_TARGETS} hbf-keygen)
-# Real-time runs. Their control threads run at SCHED_FIFO, so they share the
-# machine with other tests; the learning test needs its spare CPU (SERIAL).
-hbf_test(realtime_run_test LIBS hbf_bus NETNS TIMEOUT 300
+# Real-time runs: their figures depend on the wall clock and on a machine
+# that other tests do not share (TIMING: after all others, one at a time;
+# the learning test also alone under a plain ctest -j, SERIAL).
+hbf_test(realtime_run_test LIBS hbf_bus NETNS TIMING TIMEOUT 300
          LABELS "integration;realtime")
 add_dependencies(realtime_run_test ${HBF_PROCESS_TARGETS})
-hbf_test(realtime_learning_test LIBS hbf_bus NETNS SERIAL TIMEOUT 900
+hbf_test(realtime_learning_test LIBS hbf_bus NETNS SERIAL TIMING TIMEOUT 900
          LABELS "integration;learning;realtime")
 target_compile_definitions(realtime_learning_test PRIVATE
-  HBF_REALTIME_SCALE="3")
+  HBF_REALTIME_SCALE="6")
 add_dependencies(realtime_learning_test ${HBF_PROCESS_TARGETS})

@@ -177,6 +177,15 @@ void CheckConsistentRun(const std::string& name, int port,
   // run_local.sh drew the real-time figure with the others.
   const std::string png = ReadText(run + "/realtime.png");
   EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n") << "realtime.png";
+  // Its caption (also its PNG Title, a tEXt chunk) says which run and which
+  // clock it shows: the pendulum's 30 ms at time scale 3.
+  EXPECT_TRUE(Contains(png, "Title")) << "realtime.png has no Title";
+  EXPECT_TRUE(Contains(png,
+                       "real time: period 30 ms, deadline 10 ms, time "
+                       "scale 3"))
+      << "realtime.png's caption";
+  EXPECT_TRUE(Contains(png, "run " + std::to_string(port)))
+      << "realtime.png's caption names run " << port;
   EXPECT_TRUE(Contains(summary, "realtime.png")) << summary;
   // The plant kept its clock: the ticks went out 10 ms apart (the
   // monotonic time of each, ticks.csv published_us), and the run took about

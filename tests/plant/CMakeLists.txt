@@ -20,13 +20,18 @@ target_compile_definitions(java_pendulum_plant_test PRIVATE
   HBF_HAVE_JAVA_PLANT=${HBF_HAVE_JAVA_PLANT})
 add_dependencies(java_pendulum_plant_test ${HBF_PROCESS_TARGETS})
 
-# Whole runs against the Java plant: the reduced ensemble learns (lockstep),
-# and a short real-time run completes with its figures.
+# Whole runs against the Java plant: the reduced ensemble learns (lockstep);
+# a short real-time run completes with its figures (TIMING).
 hbf_test(java_pendulum_run_test LIBS hbf_bus NETNS TIMEOUT 1200
-         LABELS "integration;plant;learning;realtime")
+         LABELS "integration;plant;learning")
 target_compile_definitions(java_pendulum_run_test PRIVATE
   HBF_HAVE_JAVA_PLANT=${HBF_HAVE_JAVA_PLANT})
 add_dependencies(java_pendulum_run_test ${HBF_PROCESS_TARGETS})
+hbf_test(java_pendulum_realtime_test LIBS hbf_bus NETNS TIMING TIMEOUT 300
+         LABELS "integration;plant;realtime")
+target_compile_definitions(java_pendulum_realtime_test PRIVATE
+  HBF_HAVE_JAVA_PLANT=${HBF_HAVE_JAVA_PLANT})
+add_dependencies(java_pendulum_realtime_test ${HBF_PROCESS_TARGETS})
 
 # hbf-plant against the environments inside hbf-sim, and bad plants (a
 # plant that misbehaves on purpose).
