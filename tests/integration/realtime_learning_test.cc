@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/integration/busy_machine_note.h"
 #include "tests/integration/run_helpers.h"
 
 namespace hbf {

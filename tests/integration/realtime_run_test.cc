@@ -19,6 +19,7 @@
 
 #include "common/files.h"
 #include "common/memory_monitor.h"
+#include "tests/integration/busy_machine_note.h"
 #include "tests/reliability/reliability_helpers.h"
 
 namespace hbf {
@@ -230,6 +231,16 @@ void CheckConsistentRun(const std::string& name, int port,
   EXPECT_LT(Median(propose), 1000.0) << ReadText(run + "/learner_01.csv");
   EXPECT_LT(Median(propose), Median(training))
       << ReadText(run + "/learner_01.csv");
+}
+
+// A failed timing test prints how busy the machine was
+// (busy_machine_note.h): the load against the CPUs and the CPU pressure.
+TEST(BusyMachineNoteTest, SaysTheLoadAgainstTheCpus) {
+  const std::string load = MachineLoad();
+  EXPECT_TRUE(Contains(load, "load average ")) << load;
+  EXPECT_TRUE(Contains(load, " CPUs")) << load;
+  if (ReadText("/proc/pressure/cpu").empty()) return;  // no PSI here
+  EXPECT_TRUE(Contains(load, "CPU pressure ")) << load;
 }
 
 TEST(RealtimeRunTest, EveryActionIsItsStepsFinalOrTheHeldOneAndIsMeasured) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/integration/busy_machine_note.h"
 #include "tests/plant/java_plant_helpers.h"
 #include "tests/reliability/reliability_helpers.h"
 
