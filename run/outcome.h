@@ -20,12 +20,11 @@ struct Outcome {
   };
 
   Kind kind = Kind::kCompleted;
+  // "completed", or for a completed run with incidents "completed, but ..."
+  // (members lost for a while, ticks skipped): the words of its status.
   std::string reason = "completed";
-  // Completed, but something happened that the status names ("completed,
-  // but ...": members lost for a while, ticks skipped).
-  bool incidents = false;
-  // ... and it counts as not done as asked: the learners still end normally
-  // on the run end, but the sim exits kExitMembersLost (4).
+  // Completed, but not done as asked: the learners still end normally on
+  // the run end, but the sim exits kExitMembersLost (4).
   bool not_as_asked = false;
 
   static Outcome Completed() { return {Kind::kCompleted, "completed"}; }
@@ -33,7 +32,7 @@ struct Outcome {
   /// steps (...); 66 ticks were skipped (...)"); `not_as_asked` makes the
   /// exit code 4.
   static Outcome CompletedBut(const std::string& why, bool not_as_asked) {
-    return {Kind::kCompleted, "completed, but " + why, true, not_as_asked};
+    return {Kind::kCompleted, "completed, but " + why, not_as_asked};
   }
   /// Completed without some members for part of the run; `why` says which
   /// and for how long (MemberAbsence::Describe()).
@@ -49,6 +48,8 @@ struct Outcome {
   }
 
   bool completed() const { return kind == Kind::kCompleted; }
+  /// Completed, but something happened that the status names.
+  bool incidents() const { return completed() && reason != "completed"; }
 
   /// The status field of run_end_t.
   int8_t run_end_status() const { return static_cast<int8_t>(kind); }
@@ -71,7 +72,7 @@ struct Outcome {
   std::string status_line() const {
     switch (kind) {
       case Kind::kCompleted:
-        return incidents ? reason : "completed";
+        return reason;
       case Kind::kStopped:
         return "stopped: " + reason;
       case Kind::kFailed:

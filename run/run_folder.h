@@ -7,14 +7,14 @@
 
 namespace hbf {
 
+/// The words of config.ini's first line before the configuration files.
+inline constexpr const char* kConfigFilesComment = "configuration files:";
+
 /// The files of a run folder that say what the run is and how it stands
 /// (docs/running.md): `status` (one line: running, completed, stopped:
 /// ..., failed: ...), `config.ini` (the effective configuration) and
 /// `versions.txt` (hbf, MuJoCo, the environment and its model). Every file
 /// is written atomically: a reader sees the old or the new text, whole.
-/// The words of config.ini's first line before the configuration files.
-inline constexpr const char* kConfigFilesComment = "configuration files:";
-
 class RunFolder {
  public:
   /// Creates `path` (and its parents). Throws std::invalid_argument when

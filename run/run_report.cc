@@ -23,6 +23,7 @@ std::string FormatDuration(double seconds) {
 }
 
 void StepRate::Add(double elapsed_s, int64_t steps) {
+  if (steps < counts_from_) return;
   if (!samples_.empty() && elapsed_s - samples_.back().elapsed_s < 1.0) return;
   samples_.push_back({elapsed_s, steps});
   // Keep one sample at or before the window's start, so that the window

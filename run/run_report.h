@@ -13,20 +13,20 @@ namespace hbf {
 std::string FormatDuration(double seconds);
 
 /// The rate of learning steps as the progress line gives it: over the
-/// last `window_s` seconds since training started, not over the whole run,
+/// last `window_s` seconds since training started (the learning steps
+/// before `counts_from` do not count), not over the whole run,
 /// so that the first line already says how fast this machine trains (the
 /// steps before ddpg.observation_steps train nothing and go many times
 /// faster) and a rate that changes shows at once (docs/running.md, "The
 /// progress line"). Pure: the time is passed in.
 class StepRate {
  public:
-  explicit StepRate(double window_s = 60) : window_s_(window_s) {}
+  explicit StepRate(int64_t counts_from = 0, double window_s = 60)
+      : counts_from_(counts_from), window_s_(window_s) {}
 
   /// Learning steps `steps` done at `elapsed_s` since the run started; a
-  /// sample is kept at most once a second.
+  /// sample is kept at most once a second, and none before `counts_from`.
   void Add(double elapsed_s, int64_t steps);
-  /// Forgets the samples so far (training starts now).
-  void Restart() { samples_.clear(); }
 
   /// Steps per second over the window; NaN until the samples span 1 s.
   double Recent() const;
@@ -36,6 +36,7 @@ class StepRate {
     double elapsed_s;
     int64_t steps;
   };
+  int64_t counts_from_;
   double window_s_;
   std::deque<Sample> samples_;
 };

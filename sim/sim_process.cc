@@ -160,9 +160,8 @@ class SimProcess::Impl : public EpisodeDriver {
   int64_t episode_ = 0;
   RunTally tally_;
   int64_t last_progress_us_ = 0;
-  StepRate step_rate_;         // the progress line's steps/s
   int64_t training_from_ = 0;  // the learning step the first member trains at
-  bool training_started_ = false;
+  StepRate step_rate_;         // the progress line's steps/s (from it on)
   std::string failure_;
 
   // What the arbiter said.
@@ -789,11 +788,6 @@ void SimProcess::Impl::MaybeProgress(bool force) {
   if (!config_.progress) return;
   const int64_t now = MonotonicMicros();
   const double elapsed_s = (now - start_us_) * 1e-6;
-  if (!training_started_ && tally_.learning_steps >= training_from_) {
-    // The steps before train nothing: they say nothing of the rate.
-    training_started_ = true;
-    step_rate_.Restart();
-  }
   step_rate_.Add(elapsed_s, tally_.learning_steps);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const int64_t period = tty ? 500'000 : 10'000'000;
@@ -913,7 +907,7 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
                                   exchange_->late_actions());
   }
   if (external_) summary += "[sim] " + external_->Describe() + "\n";
-  if (outcome.incidents) {
+  if (outcome.incidents()) {
     // Members lost for a while wherever they ran (of other hosts too, which
     // the launch script on this host cannot watch), ticks skipped.
     summary += "[sim] " + outcome.status_line() + "\n";
@@ -1007,6 +1001,7 @@ int SimProcess::Impl::Run() {
           std::max<int64_t>(training_from_, member.ddpg.observation_steps);
     }
   }
+  step_rate_ = StepRate(training_from_);
   start_us_ = MonotonicMicros();
   if (ticks_) ticks_->Start(start_us_);
   exchange_->HeardArbiter(MonotonicMicros());
@@ -1035,7 +1030,7 @@ int SimProcess::Impl::Run() {
       !completed ? !failure_.empty() ? Outcome::Failed(failure_)
                                      : Outcome::StoppedBySignal(StopSignal())
                  : CompletedOutcome();
-  if (!outcome.completed() || outcome.incidents) {
+  if (!outcome.completed() || outcome.incidents()) {
     std::fprintf(stderr, "[sim] %s\n", outcome.reason.c_str());
   }
   EndRun(outcome);

@@ -84,6 +84,11 @@ def main(argv=None):
         print("hbf-plot: failed: cannot make the folder %s: %s"
               % (out, e.strerror or e), file=sys.stderr)
         return 1
+    try:
+        caption = run.caption()
+    except (OSError, configparser.Error) as e:
+        print("hbf-plot: error: %s" % e, file=sys.stderr)
+        return 2
     written, failed = [], []
     for fig_def in figures.FIGURES:
         absent = [n for n in fig_def.needs if not run.has(n)]
@@ -96,9 +101,8 @@ def main(argv=None):
             continue
         try:
             fig = fig_def.draw(run, plt)
-            caption = run.caption()
             figures.add_caption(fig, caption)
-        except (ValueError, configparser.Error) as e:
+        except ValueError as e:
             print("hbf-plot: error: %s: %s" % (fig_def.file, e),
                   file=sys.stderr)
             return 2

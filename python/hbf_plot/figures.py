@@ -205,8 +205,9 @@ def draw_realtime(run, plt):
     late = np.array(t["tick_late_us"]) / 1000.0
     latency = np.array(t["latency_us"]) / 1000.0
     missed = latency < 0
-    deadline = _config_number(run, "action_deadline_ms") / \
-        _config_number(run, "time_scale", 1.0)
+    run_keys = run.config().get("run", {})
+    deadline = _number(run_keys, "action_deadline_ms") / \
+        _number(run_keys, "time_scale", 1.0)
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     if len(step) == 0:
         _no_data(left, "ticks")
@@ -247,15 +248,10 @@ def draw_realtime(run, plt):
     return fig
 
 
-def _config_number(run, key, default=0.0):
-    """The value of `key` in the run's config.ini ("" and absent give
-    `default`)."""
-    with open(run.file("config.ini")) as f:
-        for line in f:
-            name, _, value = line.partition("=")
-            if name.strip() == key and value.strip():
-                try:
-                    return float(value)
-                except ValueError:
-                    return default
-    return default
+def _number(keys, key, default=0.0):
+    """The value of `key` of a config.ini section (RunFolder.config()) as a
+    number ("", absent and not a number give `default`)."""
+    try:
+        return float(keys.get(key) or default)
+    except ValueError:
+        return default

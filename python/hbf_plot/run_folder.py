@@ -34,6 +34,7 @@ class RunFolder:
                 "holds %s)" % (path, ", ".join(missing),
                                ", ".join(self.MARKERS)))
         self.path = path
+        self._config = None  # config.ini, once read
 
     def file(self, name):
         """The path of `name` in the folder."""
@@ -53,12 +54,17 @@ class RunFolder:
         return sorted(found)
 
     def config(self):
-        """config.ini as {section: {key: value}}."""
-        parser = configparser.ConfigParser(interpolation=None,
-                                           strict=False)
-        with open(self.file("config.ini")) as f:
-            parser.read_string(f.read(), source=self.file("config.ini"))
-        return {name: dict(parser[name]) for name in parser.sections()}
+        """config.ini as {section: {key: value}}, read once (it does not
+        change after the run started). Raises configparser.Error naming the
+        line of a file that does not parse."""
+        if self._config is None:
+            parser = configparser.ConfigParser(interpolation=None,
+                                               strict=False)
+            with open(self.file("config.ini")) as f:
+                parser.read_string(f.read(), source=self.file("config.ini"))
+            self._config = {name: dict(parser[name])
+                            for name in parser.sections()}
+        return self._config
 
     def config_files(self):
         """The configuration files the run was started with, by base name

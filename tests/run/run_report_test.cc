@@ -8,7 +8,7 @@ namespace hbf {
 namespace {
 
 TEST(StepRateTest, IsTheRateOverTheLastWindowNotTheWholeRun) {
-  StepRate rate(60);
+  StepRate rate(0, 60);
   EXPECT_TRUE(std::isnan(rate.Recent()));
   // 100 steps/s for two minutes, then 50 steps/s.
   int64_t steps = 0;
@@ -26,11 +26,10 @@ TEST(StepRateTest, IsTheRateOverTheLastWindowNotTheWholeRun) {
   EXPECT_NEAR(rate.Recent(), 50, 1);
 }
 
-TEST(StepRateTest, ARestartForgetsTheStepsBeforeTraining) {
-  StepRate rate(60);
+TEST(StepRateTest, TheStepsBeforeTrainingDoNotCount) {
+  StepRate rate(1000, 60);  // training starts at step 1000
   rate.Add(0, 0);
-  rate.Add(1.5, 1000);  // 1000 steps without training in 1.5 s
-  rate.Restart();
+  rate.Add(1.2, 900);  // steps without training, many times faster
   rate.Add(1.5, 1000);
   EXPECT_TRUE(std::isnan(rate.Recent()));  // less than a second of samples
   rate.Add(11.5, 1600);
