@@ -32,7 +32,7 @@ target_link_libraries(hbf-arbiter-offline PRIVATE hbf_arbiter_offline)
 
 # The hbf-arbiter process: gathers proposals over LCM (library + thin main).
 add_library(hbf_arbiter_process STATIC arbiter_process.cc)
-target_link_libraries(hbf_arbiter_process PUBLIC hbf_run hbf_arbiter
+target_link_libraries(hbf_arbiter_process PUBLIC hbf_run hbf_resume hbf_arbiter
                       hbf_lcmtypes)
 add_executable(hbf-arbiter arbiter_main.cc)
 target_link_libraries(hbf-arbiter PRIVATE hbf_arbiter_process)

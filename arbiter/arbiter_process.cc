@@ -19,19 +19,23 @@
 #include "common/signals.h"
 #include "common/thread_priority.h"
 #include "hbf/arbiter_status_t.hpp"
+#include "hbf/checkpoint_done_t.hpp"
 #include "hbf/episode_result_t.hpp"
 #include "hbf/final_action_t.hpp"
 #include "hbf/learner_status_t.hpp"
 #include "hbf/proposal_t.hpp"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
+#include "hbf/run_checkpoint_t.hpp"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
+#include "run/arbiter_checkpoint.h"
 #include "run/joined_run.h"
 #include "run/member_claim.h"
 #include "run/outcome.h"
 #include "run/proposal_gathering.h"
 #include "run/publish_watch.h"
+#include "run/resume_set.h"
 #include "run/run_config.h"
 #include "run/run_watcher.h"
 #include "run/silence_watch.h"
@@ -70,6 +74,10 @@ class ArbiterProcess::Impl {
   void PublishStatus(bool force);
   void WriteEpisodeRows(int64_t episode, bool test);
   void WriteSummary(const std::string& outcome);
+  // Whole-run checkpoint sets (docs/resume.md): the arbiter's part, and a
+  // resumed run's histories and counters from it.
+  void OnRunCheckpoint(const run_checkpoint_t& msg);
+  void LoadFromSet();
 
   ArbiterOptions options_;
   std::unique_ptr<LcmBus> bus_;
@@ -108,6 +116,8 @@ class ArbiterProcess::Impl {
   std::unique_ptr<CsvWriter> decisions_csv_;  // final_actions.csv
   std::string out_;
   DuplicateMembers duplicates_;
+  checkpoint_done_t set_answer_{};  // repeated for repeats of its request
+  bool set_answered_ = false;
   PublishWatch publish_watch_;
 };
 
@@ -149,22 +159,97 @@ void ArbiterProcess::Impl::JoinRun() {
   late_.assign(static_cast<size_t>(n_), 0);
   out_ = options_.out.empty() ? run_.config.out : options_.out;
   MakeDirectories(out_);
+  const bool resumed = run_.announce.resume_set >= 0;
+  const CsvWriter::Mode mode =
+      resumed ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate;
+  if (resumed) LoadFromSet();
   std::vector<std::string> header = {
       "episode",      "test",           "member",  "steps",   "active_steps",
       "active_share", "moving_average", "missing", "invalid", "late"};
-  episodes_csv_ = std::make_unique<CsvWriter>(out_ + "/arbiter.csv", header);
+  episodes_csv_ =
+      std::make_unique<CsvWriter>(out_ + "/arbiter.csv", header, mode);
   if (run_.config.record_actions) {
     // Every final action as published (run.record_actions), to check the
     // sim's actions.csv against.
     std::vector<std::string> columns = {"step", "test", "safe"};
     for (int j = 0; j < k_; ++j) columns.push_back("a" + std::to_string(j));
     decisions_csv_ =
-        std::make_unique<CsvWriter>(out_ + "/final_actions.csv", columns);
+        std::make_unique<CsvWriter>(out_ + "/final_actions.csv", columns, mode);
   }
   state_ = arbiter_status_t::READY;
   std::fprintf(stderr, "[arbiter] joined run %lld: %d members, %s\n",
                static_cast<long long>(run_.announce.run_id), n_,
                DescribeStrategy(run_.config.strategy).c_str());
+}
+
+void ArbiterProcess::Impl::LoadFromSet() {
+  const int64_t set = run_.announce.resume_set;
+  const std::string path = ResumeDir(out_) + "/" + ArbiterStateFile(set);
+  ArbiterCheckpoint state;
+  try {
+    state = ReadArbiterCheckpoint(path, n_);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument("the run resumes from set " +
+                                std::to_string(set) + ": " + e.what());
+  }
+  if (state.run_id != run_.announce.run_id || state.set != set) {
+    throw std::invalid_argument(path + " is not set " + std::to_string(set) +
+                                " of run " +
+                                std::to_string(run_.announce.run_id));
+  }
+  strategy_->SetMovingAverages(state.learning_average, state.test_average);
+  steps_decided_ = state.steps_decided;
+  missing_ = state.missing;
+  invalid_ = state.invalid;
+  safe_actions_ = state.safe_actions;
+  run_learning_steps_ = state.run_learning_steps;
+  run_active_steps_ = state.run_active_steps;
+  late_ = state.late;
+  last_episode_written_ = set - 1;
+  // The rows after the set are redone.
+  CutCsvRows(out_ + "/arbiter.csv", "episode", set);
+  CutCsvRows(out_ + "/final_actions.csv", "step", state.next_step);
+  std::fprintf(stderr, "[arbiter] resumed from checkpoint set %lld\n",
+               static_cast<long long>(set));
+}
+
+void ArbiterProcess::Impl::OnRunCheckpoint(const run_checkpoint_t& msg) {
+  if (msg.run_id != run_.announce.run_id) return;
+  if (!set_answered_ || msg.set != set_answer_.set) {
+    checkpoint_done_t answer{};
+    answer.run_id = run_.announce.run_id;
+    answer.set = msg.set;
+    answer.role = checkpoint_done_t::ROLE_ARBITER;
+    answer.member = -1;
+    ArbiterCheckpoint state;
+    state.run_id = run_.announce.run_id;
+    state.set = msg.set;
+    state.next_step = msg.last_step + 1;
+    state.learning_average = strategy_->MovingAverage(false);
+    state.test_average = strategy_->MovingAverage(true);
+    state.steps_decided = steps_decided_;
+    state.missing = missing_;
+    state.invalid = invalid_;
+    state.safe_actions = safe_actions_;
+    state.run_learning_steps = run_learning_steps_;
+    state.run_active_steps = run_active_steps_;
+    state.late = late_;
+    const std::string dir = ResumeDir(out_);
+    const std::string file = ArbiterStateFile(msg.set);
+    try {
+      MakeDirectories(dir);
+      WriteFileAtomically(dir + "/" + file, EncodeArbiterCheckpoint(state));
+      answer.file = file;
+    } catch (const std::runtime_error& e) {
+      answer.error = e.what();
+      std::fprintf(stderr, "[arbiter] checkpoint set %lld: %s\n",
+                   static_cast<long long>(msg.set), e.what());
+    }
+    set_answer_ = answer;
+    set_answered_ = true;
+  }
+  set_answer_.utime = WallMicros();
+  bus_->Publish(kCheckpointDoneChannel, set_answer_);
 }
 
 void ArbiterProcess::Impl::OnProposal(const proposal_t& msg) {
@@ -408,6 +493,11 @@ void ArbiterProcess::Impl::Subscribe() {
   bus_->Subscribe<run_end_t>(
       kRunEndChannel,
       [this](const run_end_t&, const std::string&) { ended_ = true; });
+  bus_->Subscribe<run_checkpoint_t>(
+      kRunCheckpointChannel,
+      [this](const run_checkpoint_t& msg, const std::string&) {
+        OnRunCheckpoint(msg);
+      });
 }
 
 int ArbiterProcess::Impl::Run() {

@@ -16,6 +16,7 @@ set(HBF_LAYER_hbf_run_config 2)
 set(HBF_LAYER_hbf_protocol 2)
 set(HBF_LAYER_hbf_joined_run 2)
 set(HBF_LAYER_hbf_run 2)
+set(HBF_LAYER_hbf_resume 2)
 set(HBF_LAYER_hbf_monitor 2)
 set(HBF_LAYER_hbf_plant_spec 2)
 set(HBF_LAYER_hbf_sim_process 3)
@@ -55,7 +56,8 @@ endfunction()
 
 function(hbf_check_layers)
   foreach(lib hbf_base hbf_envs hbf_learner hbf_arbiter hbf_experiment
-          hbf_run_config hbf_protocol hbf_joined_run hbf_run hbf_sim_process
+          hbf_run_config hbf_protocol hbf_joined_run hbf_run hbf_resume
+          hbf_sim_process
           hbf_learner_process hbf_arbiter_process hbf_single_trainer
           hbf_openloop hbf_arbiter_offline hbf_monitor hbf_top_process
           hbf_actor_inspection)

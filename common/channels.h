@@ -17,6 +17,9 @@ inline constexpr const char* kEpisodeChannel = "HBF_EPISODE";
 inline constexpr const char* kRunEndChannel = "HBF_RUN_END";
 inline constexpr const char* kArbiterStatusChannel = "HBF_ARBITER_STATUS";
 inline constexpr const char* kCheckpointChannel = "HBF_CHECKPOINT";
+// Whole-run checkpoints (docs/resume.md): hbf-sim asks, the others answer.
+inline constexpr const char* kRunCheckpointChannel = "HBF_RUN_CHECKPOINT";
+inline constexpr const char* kCheckpointDoneChannel = "HBF_CHECKPOINT_DONE";
 // The plant protocol (docs/plants.md): an environment as a process.
 inline constexpr const char* kPlantSpecChannel = "HBF_PLANT_SPEC";
 inline constexpr const char* kPlantCommandChannel = "HBF_PLANT_COMMAND";

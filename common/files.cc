@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,6 +41,13 @@ void MakeDirectories(const std::string& path) {
   }
 }
 
+bool SameFolder(const std::string& a, const std::string& b) {
+  struct stat sa {
+  }, sb{};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 &&
+         sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
@@ -48,6 +56,85 @@ std::string ReadFile(const std::string& path) {
   std::ostringstream out;
   out << file.rdbuf();
   return out.str();
+}
+
+namespace {
+
+// Rewrites the CSV file `path` with its header and the whole rows `keep`
+// accepts (given the row's index and its text); returns the rows removed.
+int64_t FilterCsvRows(
+    const std::string& path,
+    const std::function<bool(const std::string& header, int64_t index,
+                             const std::string& row)>& keep) {
+  if (::access(path.c_str(), F_OK) != 0) return 0;
+  const std::string text = ReadFile(path);
+  const size_t header_end = text.find('\n');
+  if (header_end == std::string::npos) {
+    throw std::runtime_error("cannot cut back '" + path + "': no header line");
+  }
+  const std::string header = text.substr(0, header_end);
+  std::string kept = text.substr(0, header_end + 1);
+  int64_t removed = 0;
+  int64_t index = 0;
+  size_t begin = header_end + 1;
+  while (begin < text.size()) {
+    const size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;  // cut off by a crash
+    if (keep(header, index++, text.substr(begin, end - begin))) {
+      kept.append(text, begin, end + 1 - begin);
+    } else {
+      ++removed;
+    }
+    begin = end + 1;
+  }
+  if (kept.size() != text.size()) WriteFileAtomically(path, kept);
+  return removed;
+}
+
+// The cells of a CSV line (hbf's cells hold no commas).
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  size_t begin = 0;
+  while (true) {
+    const size_t end = line.find(',', begin);
+    cells.push_back(line.substr(begin, end - begin));
+    if (end == std::string::npos) return cells;
+    begin = end + 1;
+  }
+}
+
+}  // namespace
+
+int64_t CutCsvRows(const std::string& path, const std::string& column,
+                   int64_t limit) {
+  int index = -1;
+  return FilterCsvRows(
+      path, [&](const std::string& header, int64_t, const std::string& row) {
+        const auto fail = [&](const std::string& what) {
+          throw std::runtime_error("cannot cut back '" + path + "': " + what);
+        };
+        if (index < 0) {
+          const std::vector<std::string> names = SplitCells(header);
+          for (size_t i = 0; i < names.size(); ++i) {
+            if (names[i] == column) index = static_cast<int>(i);
+          }
+          if (index < 0) fail("no column '" + column + "'");
+        }
+        const std::vector<std::string> cells = SplitCells(row);
+        if (static_cast<size_t>(index) >= cells.size()) fail("a row is short");
+        const std::string& cell = cells[static_cast<size_t>(index)];
+        char* end = nullptr;
+        const long long value = std::strtoll(cell.c_str(), &end, 10);
+        if (cell.empty() || *end != '\0') {
+          fail("a row's " + column + " '" + cell + "' is not an integer");
+        }
+        return value < limit;
+      });
+}
+
+int64_t KeepCsvRows(const std::string& path, int64_t rows) {
+  return FilterCsvRows(path, [&](const std::string&, int64_t index,
+                                 const std::string&) { return index < rows; });
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {

@@ -2,6 +2,7 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,6 +11,10 @@ namespace hbf {
 
 /// Creates `path` and its parents. Throws std::runtime_error on failure.
 void MakeDirectories(const std::string& path);
+
+/// Whether `a` and `b` name the same existing folder (the same inode);
+/// false when either cannot be read.
+bool SameFolder(const std::string& a, const std::string& b);
 
 /// Reads a whole file. Throws std::runtime_error naming the file on failure.
 std::string ReadFile(const std::string& path);
@@ -26,6 +31,18 @@ void WriteFileAtomically(const std::string& path, const std::string& contents);
 /// the fallback when WriteFileAtomically fails because the disk is full.
 /// Not atomic. Throws std::runtime_error naming the file on failure.
 void OverwriteFileInPlace(const std::string& path, const std::string& contents);
+
+/// Cuts the CSV file `path` back to the rows whose integer in `column`
+/// is below `limit` (a resumed run's rows after its checkpoint set), and
+/// drops a last line cut off by a crash; rewritten atomically. A missing
+/// file is left missing. Returns the rows removed. Throws
+/// std::runtime_error naming the file when it has no such column or a row
+/// whose cell is not an integer.
+int64_t CutCsvRows(const std::string& path, const std::string& column,
+                   int64_t limit);
+/// The same for a file whose rows have no such column: keeps its first
+/// `rows` rows.
+int64_t KeepCsvRows(const std::string& path, int64_t rows);
 
 /// A CSV file written row by row and flushed after every row, so a crash
 /// loses nothing already written. A reader only ever sees whole rows: each

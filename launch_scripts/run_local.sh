@@ -5,7 +5,12 @@
 #
 #   launch_scripts/run_local.sh CONFIG.ini [CONFIG.ini ...] [options]
 #                               [--section.key value ...]
+#   launch_scripts/run_local.sh --resume RUN_FOLDER [options]
 # options:
+#   --resume RUN     continue the stopped, failed or killed run in folder RUN
+#                    from its newest checkpoint set (docs/resume.md): the
+#                    same configuration (only --port, --ttl, --key-file and
+#                    the lcm keys may change), its files appended to
 #   --log            record every channel into <run>/run.lcmlog (hbf-logger)
 #   --port P         LCM port of the run (default: a free one in 7700-7799; the tests lock 7800-7999)
 #   --ttl 0|1        0 = this host only (default); 1 = learners on the LAN
@@ -51,6 +56,7 @@ strict=0
 plant=""
 plant_cmd=""
 sim_args=()
+resume=""
 
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 die() { echo "run_local.sh: $*" >&2; exit 2; }
@@ -58,6 +64,7 @@ die() { echo "run_local.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --log) log=1 ;;
+    --resume) [ $# -ge 2 ] || die "--resume needs a run folder"; resume=$2; shift ;;
     --port) [ $# -ge 2 ] || die "--port needs a value"; port=$2; shift ;;
     --ttl) [ $# -ge 2 ] || die "--ttl needs a value"; ttl=$2; shift ;;
     --key-file) [ $# -ge 2 ] || die "--key-file needs a value"; sim_args+=(--lcm.key_file "$2"); shift ;;
@@ -76,6 +83,14 @@ while [ $# -gt 0 ]; do
   shift
 done
 case "$ttl" in 0|1) ;; *) die "--ttl must be 0 or 1, not '$ttl'" ;; esac
+if [ -n "$resume" ]; then
+  [ -d "$resume" ] || die "--resume $resume: no such folder"
+  for a in "${sim_args[@]}"; do
+    [ "$a" = --config ] && die "--resume takes the run's own configuration ($resume/config.ini); give no config file"
+  done
+  resume=${resume%/}
+  sim_args=(--resume "$resume" "${sim_args[@]}")
+fi
 
 for b in sim/hbf-sim arbiter/hbf-arbiter learner/hbf-learner common/hbf-logger; do
   [ -x "$build_dir/$b" ] || { echo "run_local.sh: $build_dir/$b is missing: build first (launch_scripts/setup.sh)" >&2; exit 1; }
@@ -115,7 +130,7 @@ url="udpm://239.255.76.67:$port?ttl=$ttl"
 # Validate the whole configuration before anything starts.
 run_id=$(( ($(od -An -N4 -tu4 /dev/urandom) << 28) + $(od -An -N4 -tu4 /dev/urandom) + 1 ))
 has_key() { local k; for k in "${sim_args[@]}"; do [ "$k" = "$1" ] && return 0; done; return 1; }
-has_key --run.run_id || sim_args+=(--run.run_id "$run_id")
+[ -n "$resume" ] || has_key --run.run_id || sim_args+=(--run.run_id "$run_id")
 has_key --lcm.url || sim_args+=(--lcm.url "$url")
 effective=$("$sim_bin" --check "${sim_args[@]}") || exit 2
 value() {  # value SECTION KEY: from the effective configuration
@@ -134,17 +149,25 @@ key_file=$(value lcm key_file)
 [ -n "$key_file" ] && auth+=(--key-file "$key_file")
 [ "$(value lcm insecure)" = true ] && auth+=(--insecure)
 timer_pid=""
-if ! has_key --run.out; then
+if [ -n "$resume" ]; then
+  out=$resume
+elif ! has_key --run.out; then
   out="runs/$env_name-$(date +%Y%m%d-%H%M%S)-$run_id"
   sim_args+=(--run.out "$out")
 else
   out=$(value run out)
 fi
-if [ -e "$out/status" ]; then
+if [ -z "$resume" ] && [ -e "$out/status" ]; then
   echo "run_local.sh: $out already holds a run; choose another --run.out" >&2
   exit 2
 fi
 mkdir -p "$out/logs" || exit 1
+if [ -n "$resume" ]; then
+  # The logs of the earlier parts stay: logs/part_K/ for the K-th.
+  part=1
+  while [ -e "$out/logs/part_$part" ]; do part=$((part + 1)); done
+  mkdir -p "$out/logs/part_$part" && find "$out/logs" -maxdepth 1 -type f -exec mv {} "$out/logs/part_$part/" \;
+fi
 
 first=0; last=$((n - 1))
 if [ -n "$members" ]; then
@@ -239,11 +262,17 @@ write_status() {
   return 1
 }
 
-echo "run_local.sh: run $run_id, $n members of $env_name, on $url"
+if [ -n "$resume" ]; then
+  echo "run_local.sh: resuming run $run_id ($n members of $env_name) in $out, on $url"
+else
+  echo "run_local.sh: run $run_id, $n members of $env_name, on $url"
+fi
 echo "run_local.sh: run folder $out (process output in $out/logs/)"
+lcmlog=run.lcmlog
+[ -n "$resume" ] && lcmlog="run.part_$((part + 1)).lcmlog"  # part 1 is run.lcmlog
 if [ "$log" -eq 1 ]; then
   # hbf-logger, not Debian's lcm-logger: see docs/running.md, "Logging".
-  start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" "${auth[@]}" --output "$out/run.lcmlog"
+  start logger "$out/logs/logger.log" "$build_dir/common/hbf-logger" --lcm-url "$url" "${auth[@]}" --output "$out/$lcmlog"
 fi
 if [ -n "$plant" ]; then
   plant_args=(--env "$plant" --lcm-url "$url" "${auth[@]}")
@@ -342,7 +371,7 @@ while [ -z "$sim_code" ]; do
         # --strict), and the end says the log is incomplete.
         how="exited with code $code"
         [ "$code" -gt 128 ] && how="was killed by signal $((code - 128))"
-        logger_lost="hbf-logger $how at $(date +%H:%M:%S); $out/run.lcmlog holds the events until then (hbf-arbiter-offline reads its whole events and says where it is cut)"
+        logger_lost="hbf-logger $how at $(date +%H:%M:%S); $out/$lcmlog holds the events until then (hbf-arbiter-offline reads its whole events and says where it is cut)"
         if [ "$strict" -eq 1 ]; then
           echo "run_local.sh: $logger_lost; stopping the run (--strict)" >&2
           group_failed=1

@@ -45,7 +45,7 @@ target_link_libraries(hbf-inspect-actor PRIVATE hbf_actor_inspection
 
 # The hbf-learner process: one member over LCM (library + thin main).
 add_library(hbf_learner_process STATIC learner_process.cc)
-target_link_libraries(hbf_learner_process PUBLIC hbf_run hbf_learner
+target_link_libraries(hbf_learner_process PUBLIC hbf_run hbf_resume hbf_learner
                       hbf_lcmtypes)
 add_executable(hbf-learner learner_main.cc)
 target_link_libraries(hbf-learner PRIVATE hbf_learner_process

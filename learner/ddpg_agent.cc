@@ -77,6 +77,17 @@ void DdpgAgent::Observe(const Eigen::Ref<const Eigen::VectorXd>& obs,
                         const Eigen::Ref<const Eigen::VectorXd>& next_obs,
                         bool absorbing) {
   if (!learning_) return;
+  Remember(obs, action, reward, next_obs, absorbing);
+  ++stats_.transitions;
+  if (memory_.size() >= config().observation_steps) ++steps_since_warmup_;
+}
+
+void DdpgAgent::Remember(const Eigen::Ref<const Eigen::VectorXd>& obs,
+                         const Eigen::Ref<const Eigen::VectorXd>& action,
+                         double reward,
+                         const Eigen::Ref<const Eigen::VectorXd>& next_obs,
+                         bool absorbing) {
+  if (!learning_) return;
   HBF_CHECK(obs.size() == obs_dim() && next_obs.size() == obs_dim() &&
             action.size() == action_dim());
   obs_f_ = obs.cast<float>();
@@ -89,8 +100,6 @@ void DdpgAgent::Observe(const Eigen::Ref<const Eigen::VectorXd>& obs,
   }
   memory_.Add(obs_f_, action_f_, static_cast<float>(reward), next_obs_f_,
               absorbing);
-  ++stats_.transitions;
-  if (memory_.size() >= config().observation_steps) ++steps_since_warmup_;
 }
 
 int DdpgAgent::Train(int max_updates) {

@@ -88,6 +88,16 @@ class DdpgAgent {
                const Eigen::Ref<const Eigen::VectorXd>& next_obs,
                bool absorbing);
 
+  /// Puts a transition back into the replay memory exactly as Observe()
+  /// stored it, without counting it or owing updates for it: a resumed
+  /// member rebuilding its memory from the run's transition record, after
+  /// its checkpoint restored the counters (docs/resume.md). Does nothing
+  /// while learning is off.
+  void Remember(const Eigen::Ref<const Eigen::VectorXd>& obs,
+                const Eigen::Ref<const Eigen::VectorXd>& action, double reward,
+                const Eigen::Ref<const Eigen::VectorXd>& next_obs,
+                bool absorbing);
+
   /// Runs the minibatch updates owed after the last Observe(): none before
   /// observation_steps transitions are stored; after that, updates while
   /// samples_replayed < steps_since_warmup * replay_steps, each adding

@@ -25,11 +25,13 @@
 #include "common/process_main.h"
 #include "common/signals.h"
 #include "common/thread_priority.h"
+#include "hbf/checkpoint_done_t.hpp"
 #include "hbf/checkpoint_request_t.hpp"
 #include "hbf/learner_status_t.hpp"
 #include "hbf/proposal_t.hpp"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
+#include "hbf/run_checkpoint_t.hpp"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
 #include "learner/acting_policy.h"
@@ -43,10 +45,12 @@
 #include "run/member_claim.h"
 #include "run/outcome.h"
 #include "run/publish_watch.h"
+#include "run/resume_set.h"
 #include "run/run_config.h"
 #include "run/run_watcher.h"
 #include "run/silence_watch.h"
 #include "run/sim_contact.h"
+#include "run/transition_record.h"
 
 namespace hbf {
 
@@ -92,6 +96,12 @@ class LearnerProcess::Impl {
   // failure says so and returns the reason ("final checkpoint could not be
   // written: ..."), else "".
   std::string Checkpoint(const std::string& path, const std::string& what);
+  // A resumed run (docs/resume.md): the agent from its part of the set,
+  // the replay memory from the run's transition record.
+  void LoadFromSet();
+  // Writes this member's part of the requested whole-run checkpoint set,
+  // once every step before it was handled, and answers.
+  void MaybeWriteSetPart();
   void UpdateSnapshot();
   void StartHeartbeat();
   void StopHeartbeat();
@@ -132,6 +142,11 @@ class LearnerProcess::Impl {
   int64_t repeated_proposals_ = 0;
   int64_t last_checkpoint_request_utime_ = 0;
   std::string checkpoint_failure_;  // the first requested checkpoint failed
+  // Whole-run checkpoint sets: the request waiting for its steps, and the
+  // answer to the last one written (repeated for repeats of its request).
+  std::optional<run_checkpoint_t> set_request_;
+  checkpoint_done_t set_answer_{};
+  bool set_answered_ = false;
   std::unique_ptr<CsvWriter> episodes_csv_;
 
   // Heartbeat, published from its own thread.
@@ -271,7 +286,12 @@ void LearnerProcess::Impl::BuildAgent() {
           ? NewestOwnCheckpoint(config_.checkpoint_dir, options_.member)
           : "";
   try {
-    if (!member_.checkpoint.empty()) {
+    if (run_.announce.resume_set >= 0) {
+      agent_->set_learning(member_.learning);
+      LoadFromSet();
+      source = "from checkpoint set " +
+               std::to_string(run_.announce.resume_set) + " (run resumed)";
+    } else if (!member_.checkpoint.empty()) {
       LoadCheckpoint(member_.checkpoint, agent_.get());
       source = "from " + member_.checkpoint;
     } else if (!own.empty()) {
@@ -291,6 +311,9 @@ void LearnerProcess::Impl::BuildAgent() {
   MakeDirectories(config_.checkpoint_dir);
   char name[32];
   std::snprintf(name, sizeof(name), "/learner_%02d.csv", options_.member);
+  const bool resumed_run = run_.announce.resume_set >= 0;
+  // A resumed run redoes the episodes after its set.
+  if (resumed_run) CutCsvRows(out_ + name, "episode", run_.announce.resume_set);
   // A resumed learner (restarted during its run) keeps the rows it wrote.
   episodes_csv_ = std::make_unique<CsvWriter>(
       out_ + name,
@@ -299,7 +322,8 @@ void LearnerProcess::Impl::BuildAgent() {
           "update_us", "update_cpu_us", "replay_size", "nonfinite",
           "nonfinite_actions", "diverged", "updates_per_step",
           "updates_dropped", "propose_us_mean", "propose_us_max"},
-      options_.resume ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate);
+      options_.resume || resumed_run ? CsvWriter::Mode::kAppend
+                                     : CsvWriter::Mode::kTruncate);
   std::fprintf(stderr,
                "[learner %d] joined run %lld (%s, %d-%d %s, learning %s), "
                "%s\n",
@@ -307,6 +331,97 @@ void LearnerProcess::Impl::BuildAgent() {
                member_.ddpg.layer1, member_.ddpg.layer2,
                GetDdpgConfigValue(member_.ddpg, "activation").c_str(),
                member_.learning ? "on" : "off", source.c_str());
+}
+
+void LearnerProcess::Impl::LoadFromSet() {
+  const int64_t set = run_.announce.resume_set;
+  const std::string dir = ResumeDir(out_);
+  const std::string path = dir + "/" + MemberSetFile(options_.member, set);
+  if (::access(path.c_str(), F_OK) != 0) {
+    throw std::runtime_error(
+        "the run resumes from set " + std::to_string(set) + ", but " + path +
+        " is missing (this member had no part in it, or its folder is "
+        "another one: --out)");
+  }
+  LoadCheckpoint(path, agent_.get());
+  if (!member_.learning || agent_->memory().size() > 0) return;
+  // The memory from the record: every learning transition the sim
+  // published, as this member stored it (a non-finite reward never was).
+  const int64_t stored = agent_->stats().transitions;
+  int64_t remembered = 0;
+  Eigen::VectorXd obs(obs_dim_), action(action_dim_), next_obs(obs_dim_);
+  ReadTransitionRecord(
+      dir + "/" + kTransitionRecordFile, run_.announce.run_id, obs_dim_,
+      action_dim_, run_.announce.resume_transitions,
+      [&](const RecordedTransition& t) {
+        if (!std::isfinite(t.reward)) return;
+        for (int i = 0; i < obs_dim_; ++i) {
+          obs[i] = t.observation[static_cast<size_t>(i)];
+          next_obs[i] = t.next_observation[static_cast<size_t>(i)];
+        }
+        for (int i = 0; i < action_dim_; ++i) {
+          action[i] = t.action[static_cast<size_t>(i)];
+        }
+        agent_->Remember(obs, action, t.reward, next_obs, t.absorbing);
+        ++remembered;
+      });
+  if (remembered != stored) {
+    // It missed transitions (lost for a while) or heard more than the sim
+    // recorded: its memory is the record's, its counters its own.
+    std::fprintf(stderr,
+                 "[learner %d] warning: its checkpoint counts %lld stored "
+                 "transitions, the run's record %lld; its memory holds the "
+                 "record's newest %d\n",
+                 options_.member, static_cast<long long>(stored),
+                 static_cast<long long>(remembered), agent_->memory().size());
+  }
+}
+
+void LearnerProcess::Impl::MaybeWriteSetPart() {
+  if (!set_request_) return;
+  const run_checkpoint_t request = *set_request_;
+  // Every step before the set first (they come on another queue).
+  if (request.last_step >= 0 && steps_->sequence().last() < request.last_step) {
+    return;
+  }
+  set_request_.reset();
+  const std::string dir = ResumeDir(out_);
+  const std::string file = MemberSetFile(options_.member, request.set);
+  checkpoint_done_t answer{};
+  answer.run_id = run_.announce.run_id;
+  answer.set = request.set;
+  answer.role = checkpoint_done_t::ROLE_LEARNER;
+  answer.member = options_.member;
+  try {
+    MakeDirectories(dir);
+    // In the run's own folder the memory is rebuilt from hbf-sim's record;
+    // a learner keeping a folder of its own stores its memory with it.
+    const bool own_folder = !SameFolder(out_, config_.out);
+    if (trainer_) {
+      std::exception_ptr error;
+      trainer_->WithAgent([&](DdpgAgent& agent) {
+        try {
+          SaveCheckpoint(agent, dir + "/" + file, own_folder);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+      if (error) std::rethrow_exception(error);
+    } else {
+      SaveCheckpoint(*agent_, dir + "/" + file, own_folder);
+    }
+    if (own_folder && set_answered_) RemoveSetsBefore(dir, set_answer_.set);
+    answer.file = file;
+  } catch (const std::exception& e) {
+    answer.error = e.what();
+    std::fprintf(stderr, "[learner %d] checkpoint set %lld: %s\n",
+                 options_.member, static_cast<long long>(request.set),
+                 e.what());
+  }
+  set_answer_ = answer;
+  set_answered_ = true;
+  set_answer_.utime = WallMicros();
+  bus_->Publish(kCheckpointDoneChannel, set_answer_);
 }
 
 void LearnerProcess::Impl::StartRealtime() {
@@ -598,6 +713,18 @@ void LearnerProcess::Impl::Subscribe() {
   bus_->Subscribe<run_end_t>(
       kRunEndChannel,
       [this](const run_end_t&, const std::string&) { ended_ = true; });
+  bus_->Subscribe<run_checkpoint_t>(
+      kRunCheckpointChannel,
+      [this](const run_checkpoint_t& msg, const std::string&) {
+        if (msg.run_id != run_.announce.run_id) return;
+        if (set_answered_ && msg.set == set_answer_.set) {
+          // A repeat: the answer may have been lost.
+          set_answer_.utime = WallMicros();
+          bus_->Publish(kCheckpointDoneChannel, set_answer_);
+          return;
+        }
+        set_request_ = msg;
+      });
   bus_->Subscribe<checkpoint_request_t>(
       kCheckpointChannel,
       [this](const checkpoint_request_t& msg, const std::string&) {
@@ -675,6 +802,12 @@ int LearnerProcess::Impl::Run() {
       }
       now = MonotonicMicros();
       stall_.Tick(now);  // its own work is no stall
+    }
+    try {
+      MaybeWriteSetPart();
+    } catch (const std::runtime_error& e) {
+      outcome = Outcome::Failed(e.what());  // the bus
+      break;
     }
     if (state_ == learner_status_t::READY && ready_timer_.Due(now)) {
       // Repeated until the first step: a lost ready must not stall a start.

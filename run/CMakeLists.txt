@@ -16,6 +16,9 @@
 #   hbf_joined_run   reading a run announcement (JoinedRun, MakeRunStrategy),
 #                    for the online processes and the offline replay. No bus.
 #   hbf_run          joining a run over the bus (RunWatcher).
+#   hbf_resume       whole-run checkpoint sets (docs/resume.md): their files,
+#                    manifests and the shared transition record, and the
+#                    sim's checkpoint round. No bus.
 
 add_library(hbf_experiment STATIC episode_loop.cc latency_record.cc
             realtime_report.cc results_files.cc run_folder.cc run_report.cc)
@@ -43,6 +46,11 @@ target_link_libraries(hbf_protocol PUBLIC hbf_base hbf_arbiter hbf_lcmtypes)
 
 add_library(hbf_joined_run STATIC joined_run.cc)
 target_link_libraries(hbf_joined_run PUBLIC hbf_run_config hbf_arbiter
+                      hbf_lcmtypes)
+
+add_library(hbf_resume STATIC arbiter_checkpoint.cc checkpoint_round.cc
+            resume_set.cc sim_checkpoint.cc transition_record.cc)
+target_link_libraries(hbf_resume PUBLIC hbf_experiment hbf_learner hbf_base
                       hbf_lcmtypes)
 
 add_library(hbf_run STATIC run_watcher.cc)

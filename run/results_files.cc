@@ -24,16 +24,18 @@ double RunTally::EndPerformance(int n) const {
   return sum / static_cast<double>(count);
 }
 
-ResultsFiles::ResultsFiles(const std::string& folder)
+ResultsFiles::ResultsFiles(const std::string& folder, bool append)
     : results_(std::make_unique<CsvWriter>(
           folder + "/results.csv",
           std::vector<std::string>{"learning_episodes", "learning_steps",
-                                   "test_return", "wall_s"})),
+                                   "test_return", "wall_s"},
+          append ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate)),
       episodes_(std::make_unique<CsvWriter>(
           folder + "/episodes.csv",
           std::vector<std::string>{"episode", "test", "steps", "return",
                                    "absorbed", "learning_episodes",
-                                   "learning_steps", "wall_s"})) {}
+                                   "learning_steps", "wall_s"},
+          append ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate)) {}
 
 void ResultsFiles::Write(int64_t episode, bool test,
                          const EpisodeOutcome& outcome, const RunTally& tally,

@@ -30,8 +30,9 @@ struct RunTally {
 /// (docs/running.md). Rows are written as episodes end, whole rows only.
 class ResultsFiles {
  public:
-  /// Creates (truncates) both files in `folder`, which must exist.
-  explicit ResultsFiles(const std::string& folder);
+  /// Creates (truncates) both files in `folder`, which must exist; with
+  /// `append` (a resumed run) keeps their rows.
+  explicit ResultsFiles(const std::string& folder, bool append = false);
 
   /// The rows of an episode that just ended; `tally` already counts it.
   /// `wall_s` is the run's wall time so far.

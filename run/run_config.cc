@@ -143,6 +143,11 @@ std::vector<ConfigKey> RunConfigKeys() {
              "realtime: a run that skipped more ticks (the sim or the plant "
              "came to them more than a period late) completes, but exits 4; "
              "-1 = any number (the status names them either way)"),
+      IntKey("run.checkpoint_every_episodes", "10", 0, 1000000,
+             "lockstep: every this many learning episodes the whole run "
+             "writes a checkpoint set into <run.out>/resume/, from which "
+             "run_local.sh --resume continues it (docs/resume.md); 0 = "
+             "none"),
       BoolKey("run.record_actions", "false",
               "write every executed action to actions.csv in the run "
               "folder"),
@@ -234,6 +239,8 @@ RunConfig ResolveRunConfig(Settings* settings) {
   c.steps = s.GetInt("run.steps");
   c.test_interval = static_cast<int>(s.GetInt("run.test_interval"));
   c.max_episodes = s.GetInt("run.max_episodes");
+  c.checkpoint_every_episodes =
+      static_cast<int>(s.GetInt("run.checkpoint_every_episodes"));
   c.seed = s.GetUint("run.seed");
   if (!s.Has("run.replay_seed")) {
     s.Set("run.replay_seed",

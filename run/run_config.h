@@ -55,6 +55,7 @@ struct RunConfig {
   bool huge_pages = true;         // learners' training memory in THP
   bool monitor_wakeup = true;     // wake all after a memory-monitor sample
   int64_t max_skipped_ticks = 0;  // more make the run exit 4; -1 = no limit
+  int checkpoint_every_episodes = 10;  // whole-run sets (lockstep); 0 = none
   // [plant] (run.env = external)
   std::string plant_name;      // "" = the first plant that joins
   double plant_timeout_s = 3;  // silence or no answer: the plant is lost

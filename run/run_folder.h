@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/env_factory.h"
@@ -20,6 +21,11 @@ class RunFolder {
   /// Creates `path` (and its parents). Throws std::invalid_argument when
   /// it already holds a run (a status file): runs never share a folder.
   explicit RunFolder(std::string path);
+
+  /// The folder of a run being resumed (docs/resume.md), which holds a run
+  /// by definition; nothing in it is touched.
+  struct Resumed {};
+  RunFolder(std::string path, Resumed) : path_(std::move(path)) {}
 
   const std::string& path() const { return path_; }
 

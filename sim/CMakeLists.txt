@@ -30,8 +30,9 @@ add_executable(hbf-openloop openloop_main.cc)
 target_link_libraries(hbf-openloop PRIVATE hbf_openloop)
 
 # The hbf-sim process: the experiment loop over LCM (library + thin main).
-add_library(hbf_sim_process STATIC sim_process.cc)
-target_link_libraries(hbf_sim_process PUBLIC hbf_run hbf_experiment hbf_envs
+add_library(hbf_sim_process STATIC resume_point.cc run_checkpointer.cc
+            sim_process.cc)
+target_link_libraries(hbf_sim_process PUBLIC hbf_run hbf_resume hbf_experiment hbf_envs
                       hbf_external_plant hbf_lcmtypes)
 add_executable(hbf-sim sim_main.cc)
 target_link_libraries(hbf-sim PRIVATE hbf_sim_process)

@@ -34,7 +34,7 @@ namespace hbf {
 /// never leave +-0.7 during an episode, so they need no sin/cos). With
 /// grl_compat the original quirk is reproduced: sin/cos of the normalised
 /// cart position and cart velocity (8 inputs).
-class CartDoublePole final : public Environment {
+class CartDoublePole final : public SeededEnvironment {
  public:
   /// Integrated state: x, theta1, theta2 (m, rad, rad), their rates, t (s).
   using IntegratedState = Eigen::Matrix<double, 7, 1>;
@@ -79,7 +79,6 @@ class CartDoublePole final : public Environment {
   static double Energy(const Eigen::Ref<const Eigen::VectorXd>& state);
 
   const EnvSpec& Spec() const override { return spec_; }
-  void Seed(uint64_t seed) override { rng_.Seed(seed); }
   void Reset(bool test_episode) override;
   StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
   Eigen::VectorXd State() const override { return x_.head<6>(); }
@@ -97,7 +96,6 @@ class CartDoublePole final : public Environment {
  private:
   EnvSpec spec_;
   ObservationEncoding encoding_;
-  Rng rng_;
   IntegratedState x_ = IntegratedState::Zero();
   int step_ = 0;
   bool started_ = false;

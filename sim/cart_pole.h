@@ -29,7 +29,7 @@ namespace hbf {
 /// 0. Observation (x, a, xdot, thetadot), a = (theta + pi) mod 2 pi, bounds
 /// [-2.4, 0, -10, -5 pi] to [2.4, 2 pi, 10, 5 pi]; encoding normalises all
 /// four and takes sin/cos of a: 5 inputs.
-class CartPole final : public Environment {
+class CartPole final : public SeededEnvironment {
  public:
   /// Integrated state: x (m), theta (rad), xdot (m/s), thetadot (rad/s), t.
   using IntegratedState = Eigen::Matrix<double, 5, 1>;
@@ -61,7 +61,6 @@ class CartPole final : public Environment {
   static double Energy(const Eigen::Ref<const Eigen::VectorXd>& state);
 
   const EnvSpec& Spec() const override { return spec_; }
-  void Seed(uint64_t seed) override { rng_.Seed(seed); }
   void Reset(bool test_episode) override;
   StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
   Eigen::VectorXd State() const override { return x_.head<4>(); }
@@ -80,7 +79,6 @@ class CartPole final : public Environment {
   bool grl_compat_;
   EnvSpec spec_;
   ObservationEncoding encoding_;
-  Rng rng_;
   IntegratedState x_ = IntegratedState::Zero();
   int step_ = 0;
   bool started_ = false;

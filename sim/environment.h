@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "common/random.h"
+
 namespace hbf {
 
 /// Dimensions and bounds of an environment, fixed at construction.
@@ -47,6 +49,11 @@ class Environment {
   /// Seeds the start-state distribution.
   virtual void Seed(uint64_t seed) = 0;
 
+  /// The generator of the start states, which a whole-run checkpoint saves
+  /// between two episodes (docs/resume.md); null where the start states are
+  /// drawn elsewhere (a plant process draws its own).
+  virtual Rng* start_state_rng() { return nullptr; }
+
   /// Starts an episode. Test episodes use the test start distribution.
   virtual void Reset(bool test_episode) = 0;
 
@@ -66,6 +73,17 @@ class Environment {
 
   /// Control steps taken in the current episode.
   virtual int EpisodeStep() const = 0;
+};
+
+/// An environment whose start states come from its own generator, seeded
+/// with Seed(): the built-in ones.
+class SeededEnvironment : public Environment {
+ public:
+  void Seed(uint64_t seed) override { rng_.Seed(seed); }
+  Rng* start_state_rng() override { return &rng_; }
+
+ protected:
+  Rng rng_;
 };
 
 }  // namespace hbf

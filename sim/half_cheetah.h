@@ -26,7 +26,7 @@ namespace hbf {
 /// never absorbing. Encoding: normalisation only, with GRL's bounds obs[0]
 /// in [0, 1], obs[1..7] in [-3.14, 3.14], obs[8..9] in [-1, 1], obs[10..16]
 /// in [-10, 10] (GRL cfg/half_cheetah/env_half_cheetah.yaml).
-class HalfCheetah final : public Environment {
+class HalfCheetah final : public SeededEnvironment {
  public:
   static constexpr int kFrameSkip = 5;
   static constexpr int kMaxSteps = 1000;
@@ -40,7 +40,6 @@ class HalfCheetah final : public Environment {
   explicit HalfCheetah(std::shared_ptr<const MujocoModel> model);
 
   const EnvSpec& Spec() const override { return spec_; }
-  void Seed(uint64_t seed) override { rng_.Seed(seed); }
   void Reset(bool test_episode) override;
   StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
   Eigen::VectorXd State() const override;
@@ -70,7 +69,6 @@ class HalfCheetah final : public Environment {
   MujocoData data_;
   EnvSpec spec_;
   ObservationEncoding encoding_;
-  Rng rng_;
   double dt_;  // control step, s
   int step_ = 0;
   bool started_ = false;

@@ -24,7 +24,7 @@ namespace hbf {
 /// [pi, 3 pi); test starts: theta = pi. Observation (a, thetadot) with
 /// a = (theta + pi) mod 2 pi, bounds [0, 2 pi] x [-12 pi, 12 pi]; encoding
 /// (sin, cos) of the normalised a, then the normalised velocity: 3 inputs.
-class Pendulum final : public Environment {
+class Pendulum final : public SeededEnvironment {
  public:
   /// Integrated state: theta (rad), thetadot (rad/s), t (s).
   using IntegratedState = Eigen::Matrix<double, 3, 1>;
@@ -48,7 +48,6 @@ class Pendulum final : public Environment {
   static IntegratedState Derivative(const IntegratedState& x, double u);
 
   const EnvSpec& Spec() const override { return spec_; }
-  void Seed(uint64_t seed) override { rng_.Seed(seed); }
   void Reset(bool test_episode) override;
   StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
   Eigen::VectorXd State() const override { return x_.head<2>(); }
@@ -67,7 +66,6 @@ class Pendulum final : public Environment {
  private:
   EnvSpec spec_;
   ObservationEncoding encoding_;
-  Rng rng_;
   IntegratedState x_ = IntegratedState::Zero();
   int step_ = 0;
   bool started_ = false;

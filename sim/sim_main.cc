@@ -1,9 +1,11 @@
 // hbf-sim: the environment and experiment loop of one run (docs/running.md).
 //   hbf-sim --config configs/pendulum/good.ini [--section.key value ...]
+//   hbf-sim --resume RUN  continues a stopped run (docs/resume.md)
 //   hbf-sim --check ...   validates, prints the effective config, exits
 //   hbf-sim --list-keys   prints every configuration key (TSV), exits
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
     // --check and --list-keys are ours; everything else is a configuration
     // key or file.
     bool check_only = false;
+    std::string resume_folder;
     std::vector<const char*> args;
     for (int i = 0; i < argc; ++i) {
       if (i > 0 && std::strcmp(argv[i], "--check") == 0) {
@@ -30,23 +33,37 @@ int main(int argc, char** argv) {
         // name, type, default, accepted values, help; one line per key.
         std::fputs(hbf::FormatKeyList(hbf::RunConfigKeys()).c_str(), stdout);
         return hbf::kExitOk;
+      } else if (i > 0 && std::strcmp(argv[i], "--resume") == 0) {
+        if (i + 1 >= argc)
+          throw hbf::ConfigError("--resume needs a run folder");
+        resume_folder = argv[++i];
       } else {
         args.push_back(argv[i]);
       }
     }
     hbf::Settings settings = hbf::MakeRunSettings();
-    std::string help;
-    if (!settings.ParseCommandLine(static_cast<int>(args.size()), args.data(),
-                                   &help)) {
-      std::printf(
-          "hbf-sim: runs the environment and the experiment of one run.\n"
-          "usage: hbf-sim --config FILE.ini [--section.key value ...]\n"
-          "       hbf-sim --check ...  (validate and print the effective "
-          "configuration)\n"
-          "       hbf-sim --list-keys  (every key: name, type, default, "
-          "accepted, help; tab-separated)\n\n%s",
-          help.c_str());
-      return hbf::kExitOk;
+    if (!resume_folder.empty()) {
+      // The run's own configuration (docs/resume.md); the folder is where
+      // it is now.
+      const std::vector<std::string> overrides(args.begin() + 1, args.end());
+      settings = hbf::ResumeSettings(resume_folder, overrides);
+      settings.Set("run.out", resume_folder);
+    } else {
+      std::string help;
+      if (!settings.ParseCommandLine(static_cast<int>(args.size()), args.data(),
+                                     &help)) {
+        std::printf(
+            "hbf-sim: runs the environment and the experiment of one run.\n"
+            "usage: hbf-sim --config FILE.ini [--section.key value ...]\n"
+            "       hbf-sim --resume RUN_FOLDER [--lcm.key value ...]  "
+            "(continue a stopped run from its newest checkpoint set)\n"
+            "       hbf-sim --check ...  (validate and print the effective "
+            "configuration)\n"
+            "       hbf-sim --list-keys  (every key: name, type, default, "
+            "accepted, help; tab-separated)\n\n%s",
+            help.c_str());
+        return hbf::kExitOk;
+      }
     }
     hbf::RunConfig config = hbf::ResolveRunConfig(&settings);
     try {
@@ -76,6 +93,10 @@ int main(int argc, char** argv) {
       if (!warning.empty())
         std::fprintf(stderr, "hbf-sim: warning: %s\n", warning.c_str());
     }
+    std::optional<hbf::ResumePoint> resume;
+    if (!resume_folder.empty()) {
+      resume = hbf::FindResumePoint(resume_folder, config);
+    }
     const std::string effective = settings.ToIni();
     if (check_only) {
       std::fputs(effective.c_str(), stdout);
@@ -84,7 +105,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "[sim] effective configuration:\n%s",
                  effective.c_str());
     hbf::InstallStopHandlers();
-    hbf::SimProcess sim(config, settings);
+    hbf::SimProcess sim(config, settings, std::move(resume));
     return sim.Run();
   });
 }

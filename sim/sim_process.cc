@@ -47,6 +47,7 @@
 #include "run/tick_schedule.h"
 #include "sim/env_factory.h"
 #include "sim/experiment_schedule.h"
+#include "sim/run_checkpointer.h"
 
 namespace hbf {
 
@@ -58,6 +59,9 @@ constexpr int kPollMs = 20;
 constexpr int64_t kStallUs = 250'000;
 // Copies sent of each unanswered message (episode end, episode result).
 constexpr int kEndRepeats = 3;
+// How long the members and the arbiter have to write their parts of a
+// checkpoint set.
+constexpr int64_t kCheckpointTimeoutUs = 60'000'000;
 // How often hbf-sim looks at the machine's memory monitor between two ticks,
 // and how near the next tick a wake-up would only crowd its chain
 // (docs/real-time.md, "The machine's memory monitor").
@@ -68,10 +72,11 @@ constexpr int64_t kWakeupMarginUs = 1'000;
 
 class SimProcess::Impl : public EpisodeDriver {
  public:
-  Impl(RunConfig config, Settings settings)
+  Impl(RunConfig config, Settings settings, std::optional<ResumePoint> resume)
       : config_(std::move(config)),
         settings_(std::move(settings)),
-        effective_ini_(settings_.ToIni()) {}
+        effective_ini_(settings_.ToIni()),
+        resume_(std::move(resume)) {}
 
   int Run();
 
@@ -85,6 +90,10 @@ class SimProcess::Impl : public EpisodeDriver {
   bool ServePlantWait(int64_t timeout_us);
   void FailBeforeStart(const std::string& reason);
   void PrepareRunFolder();
+  // A resumed run: its counters from the set, its files cut back to it.
+  void RestoreFromSet();
+  // Writes a whole-run checkpoint set after `episode` when one is due.
+  void MaybeCheckpoint(int64_t episode, bool test);
   void Subscribe();
   void WaitForPeers();
 
@@ -141,6 +150,12 @@ class SimProcess::Impl : public EpisodeDriver {
   RunConfig config_;
   Settings settings_;
   std::string effective_ini_;
+  std::optional<ResumePoint> resume_;
+  std::unique_ptr<RunCheckpointer> checkpointer_;
+  int64_t first_episode_ = 0;       // a resumed run's: its set
+  int64_t resumes_ = 0;             // times this run was resumed, this one too
+  std::string checkpoint_failure_;  // the first set that was not written
+  std::vector<int8_t> live_;        // per member, the arbiter's latest status
   std::unique_ptr<Environment> env_;
   ExternalPlant* external_ = nullptr;  // env_, when it is a plant process
   std::unique_ptr<LcmBus> bus_;
@@ -198,8 +213,10 @@ class SimProcess::Impl : public EpisodeDriver {
   std::vector<int64_t> member_owed_;     // updates the ratio asks for
 };
 
-SimProcess::SimProcess(RunConfig config, Settings settings)
-    : impl_(std::make_unique<Impl>(std::move(config), std::move(settings))) {}
+SimProcess::SimProcess(RunConfig config, Settings settings,
+                       std::optional<ResumePoint> resume)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(settings),
+                                   std::move(resume))) {}
 
 SimProcess::~SimProcess() = default;
 
@@ -295,11 +312,20 @@ void SimProcess::Impl::FailBeforeStart(const std::string& reason) {
 }
 
 void SimProcess::Impl::PrepareRunFolder() {
-  folder_ = std::make_unique<RunFolder>(config_.out);
-  WriteStatus("running");
-  folder_->WriteConfig(effective_ini_, settings_.config_files());
-  folder_->WriteVersions(config_.env, config_.env_options);
-  results_ = std::make_unique<ResultsFiles>(config_.out);
+  if (resume_) {
+    // Its config.ini and versions.txt stay as the run wrote them.
+    folder_ = std::make_unique<RunFolder>(config_.out, RunFolder::Resumed{});
+    RestoreFromSet();
+    WriteStatus("running");
+  } else {
+    folder_ = std::make_unique<RunFolder>(config_.out);
+    WriteStatus("running");
+    folder_->WriteConfig(effective_ini_, settings_.config_files());
+    folder_->WriteVersions(config_.env, config_.env_options);
+  }
+  const CsvWriter::Mode mode =
+      resume_ ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate;
+  results_ = std::make_unique<ResultsFiles>(config_.out, resume_.has_value());
   if (config_.record_actions) {
     std::vector<std::string> header = {"step", "test", "safe"};
     for (int i = 0; i < env_->Spec().action_dim; ++i) {
@@ -308,7 +334,88 @@ void SimProcess::Impl::PrepareRunFolder() {
     // Real time: where the executed action came from (final, held, safe).
     if (config_.realtime) header.push_back("source");
     actions_csv_ =
-        std::make_unique<CsvWriter>(config_.out + "/actions.csv", header);
+        std::make_unique<CsvWriter>(config_.out + "/actions.csv", header, mode);
+  }
+  if (config_.checkpoint_every_episodes > 0 && !config_.realtime &&
+      !external_) {
+    RunCheckpointer::Options options;
+    options.run_folder = config_.out;
+    options.run_id = config_.run_id;
+    options.observation_dim = env_->Spec().encoded_dim;
+    options.action_dim = env_->Spec().action_dim;
+    options.every_episodes = config_.checkpoint_every_episodes;
+    options.resend_us = static_cast<int64_t>(config_.resend_ms * 1000);
+    options.timeout_us = kCheckpointTimeoutUs;
+    checkpointer_ = std::make_unique<RunCheckpointer>(
+        bus_.get(), options, resume_ ? &resume_->manifest : nullptr);
+  }
+}
+
+void SimProcess::Impl::RestoreFromSet() {
+  const SimCheckpoint& state = resume_->state;
+  const std::string& out = config_.out;
+  // The rows written after the set are redone: cut them back first.
+  CutCsvRows(out + "/episodes.csv", "episode", state.set);
+  KeepCsvRows(out + "/results.csv",
+              static_cast<int64_t>(state.tally.test_returns.size()));
+  // The arbiter and the learners cut their own files (they may keep them
+  // in folders of their own).
+  CutCsvRows(out + "/actions.csv", "step", state.next_step);
+  env_->start_state_rng()->SetState(state.env_rng);
+  first_episode_ = state.set;
+  step_ = state.next_step;
+  tally_ = state.tally;
+  safe_actions_ = state.safe_actions;
+  missing_member_steps_ = state.missing_member_steps;
+  decided_learning_steps_ = state.decided_learning_steps;
+  active_count_ = state.active_count;
+  resumes_ = state.resumes + 1;
+  std::fprintf(stderr,
+               "[sim] resuming run %lld from checkpoint set %lld: episode "
+               "%lld, %lld learning steps, %lld transitions (resume %lld)\n",
+               static_cast<long long>(config_.run_id),
+               static_cast<long long>(state.set),
+               static_cast<long long>(state.set),
+               static_cast<long long>(state.tally.learning_steps),
+               static_cast<long long>(state.transitions),
+               static_cast<long long>(resumes_));
+  for (const std::string& why : resume_->passed_over) {
+    std::fprintf(stderr, "[sim] passed over a newer set: %s\n", why.c_str());
+  }
+}
+
+void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
+  if (!checkpointer_ || !checkpointer_->Due(test, tally_.learning_episodes)) {
+    return;
+  }
+  SimCheckpoint state;
+  state.run_id = static_cast<int64_t>(config_.run_id);
+  state.set = episode + 1;
+  state.next_step = step_;
+  state.tally = tally_;
+  state.env_rng = env_->start_state_rng()->GetState();
+  state.wall_s = (MonotonicMicros() - start_us_) * 1e-6;
+  state.safe_actions = safe_actions_;
+  state.missing_member_steps = missing_member_steps_;
+  state.decided_learning_steps = decided_learning_steps_;
+  state.active_count = active_count_;
+  state.resumes = resumes_;
+  // The members the arbiter waits for: a lost one has no part to write.
+  std::vector<int> members;
+  for (int m = 0; m < config_.num_members(); ++m) {
+    if (live_.empty() || live_[static_cast<size_t>(m)] != 0) {
+      members.push_back(m);
+    }
+  }
+  const std::string failure =
+      checkpointer_->Take(state, members, step_ - 1, [this] {
+        CheckStall();
+        MaybeAnnounce();
+        bus_->HandleTimeout(kPollMs);
+        return !StopRequested();
+      });
+  if (!failure.empty() && checkpoint_failure_.empty()) {
+    checkpoint_failure_ = failure;
   }
 }
 
@@ -332,6 +439,10 @@ void SimProcess::Impl::Subscribe() {
         if (msg.num_members == config_.num_members() &&
             msg.late.size() == late_proposals_.size()) {
           late_proposals_ = msg.late;
+        }
+        if (msg.num_members == config_.num_members() &&
+            static_cast<int>(msg.live.size()) == config_.num_members()) {
+          live_ = msg.live;
         }
       });
   // The final action is the control path: read by this thread itself.
@@ -424,6 +535,8 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   msg.replay_seed = static_cast<int64_t>(config_.replay_seed);
   msg.config_text = effective_ini_;
   msg.steps_done = tally_.learning_steps;
+  msg.resume_set = resume_ ? resume_->manifest.set : -1;
+  msg.resume_transitions = resume_ ? resume_->manifest.transitions : 0;
   bus_->Publish(kRunChannel, msg);
 }
 
@@ -587,6 +700,7 @@ void SimProcess::Impl::PublishStep(const step_t& msg) {
     for (int i = 1; i < kEndRepeats; ++i) bus_->Publish(kStepChannel, msg);
   }
   exchange_->Sent(msg, MonotonicMicros());
+  if (checkpointer_) checkpointer_->Record(msg);
   step_++;
 }
 
@@ -823,6 +937,11 @@ Outcome SimProcess::Impl::CompletedOutcome() const {
     if (skipped.skipped > 0) incidents.push_back(skipped.Describe());
     not_as_asked = not_as_asked || skipped.Fail(config_.max_skipped_ticks);
   }
+  if (!checkpoint_failure_.empty()) {
+    // Asked for, not done: a resume would have to go back further.
+    incidents.push_back(checkpoint_failure_);
+    not_as_asked = true;
+  }
   if (incidents.empty()) return Outcome::Completed();
   std::string why = incidents[0];
   for (size_t i = 1; i < incidents.size(); ++i) why += "; " + incidents[i];
@@ -907,6 +1026,19 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
                                   exchange_->late_actions());
   }
   if (external_) summary += "[sim] " + external_->Describe() + "\n";
+  if (resumes_ > 0) {
+    summary += "[sim] resumed " + std::to_string(resumes_) +
+               (resumes_ == 1 ? " time" : " times") +
+               "; this part from checkpoint set " +
+               std::to_string(resume_->manifest.set) + " (episode " +
+               std::to_string(resume_->manifest.set) + ")\n";
+  }
+  if (checkpointer_) {
+    summary += "[sim] checkpoint sets: " +
+               std::to_string(checkpointer_->sets_written()) + " written, " +
+               std::to_string(checkpointer_->sets_failed()) +
+               " not written, in " + ResumeDir(config_.out) + "\n";
+  }
   if (outcome.incidents()) {
     // Members lost for a while wherever they ran (of other hosts too, which
     // the launch script on this host cannot watch), ticks skipped.
@@ -1003,19 +1135,22 @@ int SimProcess::Impl::Run() {
   }
   step_rate_ = StepRate(training_from_);
   start_us_ = MonotonicMicros();
+  // A resumed run's wall time goes on from the set's.
+  if (resume_) start_us_ -= static_cast<int64_t>(resume_->state.wall_s * 1e6);
   if (ticks_) ticks_->Start(start_us_);
   exchange_->HeardArbiter(MonotonicMicros());
   members_.Start(MonotonicMicros());
   MaybeAnnounce(true);
   bool completed = true;
   try {
-    for (int64_t episode = 0;
+    for (int64_t episode = first_episode_;
          schedule_.StartsEpisode(episode, tally_.learning_steps); ++episode) {
-      if (StopRequested() ||
-          !RunOneEpisode(episode, schedule_.IsTestEpisode(episode))) {
+      const bool test = schedule_.IsTestEpisode(episode);
+      if (StopRequested() || !RunOneEpisode(episode, test)) {
         completed = false;
         break;
       }
+      MaybeCheckpoint(episode, test);
     }
   } catch (const std::runtime_error& e) {
     // A file that cannot be written (e.g. a full disk), the bus, or a lost

@@ -1,10 +1,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/settings.h"
 #include "run/run_config.h"
+#include "sim/resume_point.h"
 
 namespace hbf {
 
@@ -20,7 +22,10 @@ class SimProcess {
   /// configuration announced to the others. With run.env = external the
   /// plant's control step fills in an empty run.control_period_ms once it
   /// has joined.
-  SimProcess(RunConfig config, Settings settings);
+  /// With `resume` the run continues from that set (docs/resume.md):
+  /// its files are cut back to it and appended to.
+  SimProcess(RunConfig config, Settings settings,
+             std::optional<ResumePoint> resume = std::nullopt);
   ~SimProcess();
 
   /// Runs the whole experiment. Returns the process exit code (ExitCode).

@@ -153,5 +153,41 @@ TEST(FilesTest, OverwriteInPlaceNeedsNoNewFile) {
   EXPECT_THROW(OverwriteFileInPlace(dir + "/absent", "x"), std::runtime_error);
 }
 
+// A resumed run's files lose the rows after its checkpoint set.
+TEST(FilesTest, CsvRowsAreCutBackByAColumnOrACount) {
+  const std::string dir = ::testing::TempDir() + "/files_test/cut";
+  MakeDirectories(dir);
+  const std::string path = dir + "/episodes.csv";
+  WriteFileAtomically(path,
+                      "episode,test,return\n0,0,-5\n1,1,-4\n2,0,-3\n3,0,-2\n"
+                      "4,0,-1");  // the last row cut off by a crash
+  EXPECT_EQ(CutCsvRows(path, "episode", 2), 2);
+  EXPECT_EQ(ReadFile(path), "episode,test,return\n0,0,-5\n1,1,-4\n");
+  EXPECT_EQ(CutCsvRows(path, "return", -4), 1);  // any integer column
+  EXPECT_EQ(ReadFile(path), "episode,test,return\n0,0,-5\n");
+  EXPECT_EQ(CutCsvRows(dir + "/absent.csv", "episode", 0), 0);
+  try {
+    CutCsvRows(path, "step", 1);
+    ADD_FAILURE() << "a missing column was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'step'"),
+              std::string::npos);
+  }
+  WriteFileAtomically(path, "episode,x\n0,1\nzero,2\n");
+  EXPECT_THROW(CutCsvRows(path, "episode", 1), std::runtime_error);
+  WriteFileAtomically(path, "a,b\n1,2\n3,4\n5,6\n");
+  EXPECT_EQ(KeepCsvRows(path, 1), 2);
+  EXPECT_EQ(ReadFile(path), "a,b\n1,2\n");
+  EXPECT_EQ(KeepCsvRows(path, 5), 0);
+}
+
+TEST(FilesTest, SameFolderComparesWhatTheNamesPointTo) {
+  const std::string dir = ::testing::TempDir() + "/files_test/same";
+  MakeDirectories(dir + "/sub");
+  EXPECT_TRUE(SameFolder(dir, dir + "/sub/.."));
+  EXPECT_FALSE(SameFolder(dir, dir + "/sub"));
+  EXPECT_FALSE(SameFolder(dir, dir + "/absent"));
+}
+
 }  // namespace
 }  // namespace hbf

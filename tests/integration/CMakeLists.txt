@@ -25,3 +25,7 @@ hbf_test(realtime_learning_test LIBS hbf_bus NETNS SERIAL TIMING TIMEOUT 900
 target_compile_definitions(realtime_learning_test PRIVATE
   HBF_REALTIME_SCALE="6")
 add_dependencies(realtime_learning_test ${HBF_PROCESS_TARGETS})
+# Whole-run checkpoints and resume (docs/resume.md): interrupted runs
+# resumed bit-identical, bad resumes refused.
+hbf_test(resume_test LIBS hbf_bus NETNS TIMEOUT 600 LABELS integration)
+add_dependencies(resume_test ${HBF_PROCESS_TARGETS})

@@ -7,6 +7,7 @@
 
 #include "common/lcm_bus.h"
 #include "hbf/arbiter_status_t.hpp"
+#include "hbf/checkpoint_done_t.hpp"
 #include "hbf/checkpoint_request_t.hpp"
 #include "hbf/episode_result_t.hpp"
 #include "hbf/final_action_t.hpp"
@@ -17,6 +18,7 @@
 #include "hbf/proposal_t.hpp"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
+#include "hbf/run_checkpoint_t.hpp"
 #include "hbf/run_end_t.hpp"
 #include "hbf/step_t.hpp"
 
@@ -73,6 +75,8 @@ TEST(LcmTypesRoundTripTest, RunAnnounce) {
   m.replay_seed = 8;
   m.config_text = "[run]\nenv = half_cheetah\n";
   m.steps_done = 99;
+  m.resume_set = 40;
+  m.resume_transitions = 3600;
   ExpectRoundTrip(m);
 }
 
@@ -210,6 +214,28 @@ TEST(LcmTypesRoundTripTest, CheckpointRequest) {
   m.run_id = 2;
   m.member = -1;
   m.tag = "mid-run";
+  ExpectRoundTrip(m);
+}
+
+TEST(LcmTypesRoundTripTest, RunCheckpoint) {
+  run_checkpoint_t m{};
+  m.utime = 1;
+  m.run_id = 2;
+  m.set = 40;
+  m.last_step = 4099;
+  m.transitions = 3600;
+  ExpectRoundTrip(m);
+}
+
+TEST(LcmTypesRoundTripTest, CheckpointDone) {
+  checkpoint_done_t m{};
+  m.utime = 1;
+  m.run_id = 2;
+  m.set = 40;
+  m.role = checkpoint_done_t::ROLE_LEARNER;
+  m.member = 15;
+  m.file = "member_15.set_000040.ckpt";
+  m.error = "";
   ExpectRoundTrip(m);
 }
 

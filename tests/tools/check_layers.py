@@ -22,7 +22,8 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 NOT_ALGORITHMS = {
     # hbf_openloop (the open-loop tool) drives plant processes over the bus
     # with --env external.
-    "sim": {"sim_process", "sim_main", "openloop", "openloop_main"},
+    "sim": {"sim_process", "sim_main", "openloop", "openloop_main",
+            "run_checkpointer", "resume_point"},
     "learner": {"learner_process", "learner_main", "train_single_main",
                 "single_trainer", "actor_inspection", "inspect_actor_main"},
     # hbf_arbiter_offline (the offline tool) reads LCM logs.
