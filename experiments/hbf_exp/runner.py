@@ -5,9 +5,12 @@
 <out>/runs/<cell>/   the run folder (hbf-sim's or hbf-train-single's files)
                      plus cell.txt (what the cell is) and runner_output.log
 
-A run folder whose `status` is `completed` is never redone. Any other
-folder of a cell (a run killed half-way, stopped or failed) is deleted and
-run again. Single-learner folders get their `status` from the runner
+A run folder whose `status` is `completed` is never redone. An ensemble
+run cut off half-way (killed, stopped, failed) that holds a whole-run
+checkpoint set of the same command is resumed from its newest set
+(run_local.sh --resume, docs/resume.md); any other unfinished folder of a
+cell (no set yet, a single learner, a resume that was refused) is deleted
+and run again. Single-learner folders get their `status` from the runner
 (hbf-train-single writes none): `completed` once it exited 0 and wrote
 checkpoint.bin.
 """
@@ -123,6 +126,9 @@ class Runner:
         self.run_local = os.path.join(self.root, "launch_scripts", "run_local.sh")
         self.measured = {}  # rate kind -> [steps/s of finished runs]
         self.stop_requested = False
+        # Cells whose resume was refused: the next attempt starts afresh.
+        self.no_resume = set()
+        self.resumed = {}  # cell name -> learning steps done when resumed
 
     # ----- the command of one cell -------------------------------------
     def folder(self, cell):
@@ -205,15 +211,44 @@ class Runner:
                 "use another --out, or delete that folder" % (folder, stored, self.signature(cell)))
         return True
 
+    def resumable(self, cell):
+        """Whether the cut-off run of `cell` can go on from a checkpoint set:
+        an ensemble run of the same command with a set's manifest."""
+        folder = self.folder(cell)
+        if cell.kind != "ensemble" or cell.name in self.no_resume:
+            return False
+        try:
+            manifests = [n for n in os.listdir(os.path.join(folder, "resume"))
+                         if n.startswith("set_") and n.endswith(".manifest")]
+            with open(os.path.join(folder, "cell.txt")) as f:
+                stored = cfg.parse_ini("[cell]\n" + f.read())["cell"].get("command", "")
+        except OSError:
+            return False
+        return bool(manifests) and stored == self.signature(cell)
+
     def start(self, cell):
         folder = self.folder(cell)
+        env = dict(os.environ)
+        env["HBF_BUILD_DIR"] = self.build
+        if self.resumable(cell):
+            # Cut off half-way: on from its newest set, appending to its files.
+            self.resumed[cell.name] = last_learning_steps(folder)
+            output = open(os.path.join(folder, "runner_output.log"), "a")
+            output.write("[exp] %s: resuming from its newest checkpoint set\n" % now_text())
+            output.flush()
+            proc = subprocess.Popen(
+                [self.run_local, "--resume", folder, "--build-dir", self.build],
+                stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                cwd=self.root, env=env)
+            output.close()
+            self.log("resume %s at %d learning steps" % (cell.name, self.resumed[cell.name]))
+            return proc
+        self.resumed.pop(cell.name, None)
         if os.path.exists(folder):
             shutil.rmtree(folder)  # half-finished, stopped or failed: redo
         os.makedirs(folder)
         write_atomically(os.path.join(folder, "cell.txt"), self.cell_text(cell))
         output = open(os.path.join(folder, "runner_output.log"), "w")
-        env = dict(os.environ)
-        env["HBF_BUILD_DIR"] = self.build
         proc = subprocess.Popen(self.command(cell), stdout=output, stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL, cwd=self.root, env=env)
         output.close()
@@ -239,8 +274,13 @@ class Runner:
             else:
                 status = "completed (%d member-steps missing)" % missing
         self.log("end %s code=%d wall_s=%.1f status=%s" % (cell.name, code, wall, status))
+        if cell.name in self.resumed and code == 2:
+            # The resume was refused (no usable set, other versions): the
+            # next attempt runs the cell afresh.
+            self.no_resume.add(cell.name)
+            status = "resume refused (see %s/runner_output.log)" % cell.name
         if status == "completed":
-            rate = cell.steps / max(wall, 1e-6)
+            rate = (cell.steps - self.resumed.get(cell.name, 0)) / max(wall, 1e-6)
             self.measured.setdefault(rate_kind(cell), []).append(rate)
         return status
 
@@ -349,7 +389,8 @@ class Runner:
                 time.sleep(0.2)
         finally:
             if running:
-                self.say("stopping %d run(s); they will be redone next time" % len(running))
+                self.say("stopping %d run(s); next time ensembles resume from their newest "
+                         "checkpoint set, the others are redone" % len(running))
                 for cell, proc, _ in running:
                     if proc.poll() is None:
                         proc.send_signal(signal.SIGTERM)

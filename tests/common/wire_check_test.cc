@@ -145,11 +145,12 @@ TEST(WireCheckTest, EveryForgedLengthIsRefused) {
       }
     }
   });
-  // 24 length fields (arrays' and strings': 15 of the run's types, 9 of the
-  // plant protocol's: plant_spec_t's name, action_dim, observation_dim;
-  // plant_command_t's plant, action_dim; plant_state_t's plant, action_dim,
-  // observation_dim, state_dim) x 5 lengths x 2 messages.
-  EXPECT_EQ(forged, 24 * 5 * 2);
+  // 26 length fields (arrays' and strings': 17 of the run's types, with
+  // checkpoint_done_t's file and error; 9 of the plant protocol's:
+  // plant_spec_t's name, action_dim, observation_dim; plant_command_t's
+  // plant, action_dim; plant_state_t's plant, action_dim, observation_dim,
+  // state_dim) x 5 lengths x 2 messages.
+  EXPECT_EQ(forged, 26 * 5 * 2);
 }
 
 TEST(WireCheckTest, TheStepAttackIsNamed) {

@@ -178,6 +178,52 @@ class RunnerTest(unittest.TestCase):
         self.assertIn("| BASE | DC |", md_whole)
         self.assertTrue(os.path.isfile(os.path.join(self.dir, "report_cut", "curves_pendulum_online_tiny.png")))
 
+    def test_a_cut_off_ensemble_run_resumes_from_its_newest_set(self):
+        # One ensemble run that writes a whole-run checkpoint set after
+        # every learning episode (docs/resume.md).
+        grid = os.path.join(self.dir, "sets.ini")
+        with open(grid, "w") as f:
+            f.write("[grid]\nstrategies = DC-ED-DC\ngroups = tiny: tiny.ini\n"
+                    "modes = online\nseeds = 1\nsteps = 1500\n[set]\n"
+                    "run.test_interval = 2\nrun.checkpoint_every_episodes = 1\n")
+        whole = os.path.join(self.dir, "whole")
+        self.run_grid(grid, whole)
+        cut = os.path.join(self.dir, "cut")
+        proc = subprocess.Popen([sys.executable, HBF_EXP, "run", grid, "--out", cut, "--build-dir",
+                                 BUILD, "--jobs", "1"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.time() + 120
+        killed = False
+        while time.time() < deadline and proc.poll() is None:
+            runs = os.path.join(cut, "runs")
+            cells = os.listdir(runs) if os.path.isdir(runs) else []
+            sets = [n for c in cells if os.path.isdir(os.path.join(runs, c, "resume"))
+                    for n in os.listdir(os.path.join(runs, c, "resume")) if n.endswith(".manifest")
+                    and int(n[4:10]) >= 3]
+            if sets:
+                os.killpg(proc.pid, signal.SIGKILL)
+                killed = True
+                break
+            time.sleep(0.05)
+        proc.wait()
+        self.assertTrue(killed, "the runner ended before it could be killed")
+        time.sleep(0.5)
+        (cell,) = os.listdir(os.path.join(cut, "runs"))
+        self.assertNotEqual(status(os.path.join(cut, "runs", cell)), "completed")
+        self.run_grid(grid, cut)
+        log = read(os.path.join(cut, "runner.log"))
+        self.assertIn(" resume %s at " % cell, log)
+        self.assertEqual(starts(cut)[cell], 1, "the cut-off run was redone, not resumed")
+        self.assertIn("resumed 1 time", read(os.path.join(cut, "runs", cell, "summary.txt")))
+        md_whole, csv_whole = self.report(whole, os.path.join(self.dir, "report_whole"))
+        md_cut, csv_cut = self.report(cut, os.path.join(self.dir, "report_cut"))
+        self.assertEqual(csv_whole, csv_cut)
+        whole_results = read(os.path.join(whole, "runs", cell, "results.csv")).splitlines()
+        cut_results = read(os.path.join(cut, "runs", cell, "results.csv")).splitlines()
+        strip = lambda rows: [",".join(r.split(",")[:3]) for r in rows]  # noqa: E731
+        self.assertEqual(strip(whole_results), strip(cut_results))
+        self.assertGreater(len(whole_results), 5)
+
     def test_prelearned_members_load_their_checkpoints(self):
         grid = self.write_grid("pre.ini", modes="prelearned", seeds="1",
                                extra="single_steps = 1000\nprelearned_steps = 200")
