@@ -27,6 +27,10 @@
 #                    language reads), run.env = external
 #   --members A-B    start only these members here (others may join from
 #                    another machine with run_members.sh)
+#   --no-restart     a learner that dies stays dead (default: restarted
+#                    from its newest checkpoint, see --max-restarts)
+#   --max-restarts N restarts of each learner, after 1, 2, 4, ... s
+#                    (default 3; docs/resume.md, "Self-healing members")
 #   --strict         a failing learner or logger stops the whole run
 #                    (default: the run goes on without it and the exit code
 #                    says so)
@@ -57,6 +61,7 @@ plant=""
 plant_cmd=""
 sim_args=()
 resume=""
+max_restarts=3
 
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 die() { echo "run_local.sh: $*" >&2; exit 2; }
@@ -73,6 +78,8 @@ while [ $# -gt 0 ]; do
     --plant) [ $# -ge 2 ] || die "--plant needs a value"; plant=$2; shift ;;
     --plant-cmd) [ $# -ge 2 ] || die "--plant-cmd needs a value"; plant_cmd=$2; shift ;;
     --strict) strict=1 ;;
+    --no-restart) max_restarts=0 ;;
+    --max-restarts) [ $# -ge 2 ] || die "--max-restarts needs a value"; max_restarts=$2; shift ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
     -h|--help) usage; exit 0 ;;
     --*.*=*) sim_args+=("${1%%=*}" "${1#*=}") ;;
@@ -83,6 +90,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 case "$ttl" in 0|1) ;; *) die "--ttl must be 0 or 1, not '$ttl'" ;; esac
+[[ "$max_restarts" =~ ^[0-9]+$ ]] && [ "$max_restarts" -le 100 ] || die "--max-restarts must be 0..100, not '$max_restarts'"
 if [ -n "$resume" ]; then
   [ -d "$resume" ] || die "--resume $resume: no such folder"
   for a in "${sim_args[@]}"; do
@@ -290,10 +298,30 @@ fi
 start arbiter "$out/logs/arbiter.log" "$build_dir/arbiter/hbf-arbiter" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out"
 # --rejoin-timeout 0: these members share the host with hbf-sim, and this
 # script sees the sim end; members of other hosts wait for a lost sim.
+learner_log() { printf '%s/logs/learner_%02d.log' "$out" "$1"; }
 for m in $(seq "$first" "$last"); do
-  start "learner $m" "$(printf '%s/logs/learner_%02d.log' "$out" "$m")" \
+  start "learner $m" "$(learner_log "$m")" \
     "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" --rejoin-timeout 0
 done
+declare -A restarts_of=()   # member -> restarts so far
+declare -A restart_why=()   # member -> why it died, each time
+# Restarts learner M (which died: $2 says how) after a back-off of 1, 2,
+# 4, ... s, from its newest checkpoint (--resume), its output appended to
+# its log. Returns 1 when it has no restart left.
+restart_learner() {
+  local m=$1 how=$2 k delay
+  k=${restarts_of[$m]:-0}
+  [ "$k" -lt "$max_restarts" ] || return 1
+  k=$((k + 1)); restarts_of[$m]=$k
+  restart_why[$m]="${restart_why[$m]:+${restart_why[$m]}; }$how"
+  delay=$((1 << (k - 1)))
+  echo "run_local.sh: learner $m $how; restarting it in $delay s from its newest checkpoint (restart $k of $max_restarts)" >&2
+  echo "=== run_local.sh: restart $k of learner $m at $(date +%H:%M:%S), after a back-off of $delay s ===" >>"$(learner_log "$m")"
+  ( sleep "$delay"
+    exec "$build_dir/learner/hbf-learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" --rejoin-timeout 0 --resume
+  ) >>"$(learner_log "$m")" 2>&1 &
+  pids+=($!); names+=("learner $m")
+}
 # tee ignores SIGINT, so Ctrl-C cannot cut off the sim's last words.
 "$sim_bin" "${sim_args[@]}" 2> >(trap '' INT TERM; exec tee "$out/logs/sim.log" >&2) &
 sim_pid=$!
@@ -325,7 +353,9 @@ while [ -z "$sim_code" ]; do
     break
   fi
   done_pid=""
-  wait -n -p done_pid "$sim_pid" "${pids[@]}"
+  # (bash would print "Killed" for a member killed by SIGKILL; this script
+  # says what happened itself.)
+  wait -n -p done_pid "$sim_pid" "${pids[@]}" 2>/dev/null
   code=$?
   [ -z "${done_pid:-}" ] && continue  # interrupted by a signal
   if [ "$done_pid" = "$sim_pid" ]; then sim_code=$code; break; fi
@@ -347,6 +377,12 @@ while [ -z "$sim_code" ]; do
           # end, not during the run.
           late_failures+=("$role:$code")
           continue
+        fi
+        # Bad input (code 2) would only fail again.
+        if [ "$code" -ne 2 ] && [ "$stopped" -eq 0 ] && kill -0 "$sim_pid" 2>/dev/null; then
+          how="exited with code $code"
+          [ "$code" -gt 128 ] && how="was killed by signal $((code - 128))"
+          restart_learner "${role#learner }" "$how" && { unset 'exit_code_of[$role]'; continue; }
         fi
         echo "run_local.sh: $role exited with code $code (see its log); the run goes on without it" >&2
         failed_members+=("${role#learner }")
@@ -430,6 +466,13 @@ for i in "${!pids[@]}"; do
     late_failures+=("${names[$i]}:$c")
     others_code=1
   fi
+done
+
+# Members that were restarted, in the summary (they were missing while they
+# were down: the sim's summary counts the steps).
+for m in "${!restarts_of[@]}"; do
+  k=${restarts_of[$m]}
+  note "learner $m was restarted $k time$([ "$k" -eq 1 ] || echo s) (${restart_why[$m]})"
 done
 
 # The figures of the run (python/hbf-plot; docs/running.md, "Figures"),

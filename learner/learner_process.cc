@@ -1,6 +1,7 @@
 #include "learner/learner_process.h"
 
 #include <pthread.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -98,7 +99,10 @@ class LearnerProcess::Impl {
   std::string Checkpoint(const std::string& path, const std::string& what);
   // A resumed run (docs/resume.md): the agent from its part of the set,
   // the replay memory from the run's transition record.
-  void LoadFromSet();
+  void LoadFromSet(int64_t set, int64_t transitions);
+  // --resume (a restarted learner): the newest of its own checkpoints and
+  // its parts of the run's committed sets; "" when there is none.
+  std::string LoadRestartPoint();
   // Writes this member's part of the requested whole-run checkpoint set,
   // once every step before it was handled, and answers.
   void MaybeWriteSetPart();
@@ -279,24 +283,33 @@ void LearnerProcess::Impl::BuildAgent() {
                                        MemberSeed(config_, options_.member),
                                        config_.replay_seed);
   std::string source = "from scratch";
-  // --resume: the newest of its own checkpoints (the final one of an
-  // earlier run, or one written on request before the learner died).
-  const std::string own =
-      options_.resume
-          ? NewestOwnCheckpoint(config_.checkpoint_dir, options_.member)
-          : "";
   try {
-    if (run_.announce.resume_set >= 0) {
-      agent_->set_learning(member_.learning);
-      LoadFromSet();
-      source = "from checkpoint set " +
-               std::to_string(run_.announce.resume_set) + " (run resumed)";
+    agent_->set_learning(member_.learning);
+    if (options_.resume) {
+      // Restarted during its run: the newest of its own checkpoints (the
+      // final one of an earlier run, one written on request) and its parts
+      // of the run's whole-run checkpoint sets.
+      const std::string from = LoadRestartPoint();
+      if (!from.empty()) source = "from its last checkpoint " + from;
+    } else if (run_.announce.resume_set >= 0) {
+      const std::string part =
+          ResumeDir(out_) + "/" +
+          MemberSetFile(options_.member, run_.announce.resume_set);
+      if (::access(part.c_str(), F_OK) == 0) {
+        LoadFromSet(run_.announce.resume_set, run_.announce.resume_transitions);
+        source = "from checkpoint set " +
+                 std::to_string(run_.announce.resume_set) + " (run resumed)";
+      } else {
+        // Lost when that set was written: its newest part of an older one.
+        const std::string from = LoadRestartPoint();
+        source = from.empty() ? std::string(
+                                    "from scratch (it has no part in "
+                                    "any checkpoint set)")
+                              : "from its last checkpoint " + from;
+      }
     } else if (!member_.checkpoint.empty()) {
       LoadCheckpoint(member_.checkpoint, agent_.get());
       source = "from " + member_.checkpoint;
-    } else if (!own.empty()) {
-      LoadCheckpoint(own, agent_.get());
-      source = "from its last checkpoint " + own;
     }
   } catch (const std::runtime_error& e) {
     // A checkpoint that does not fit is bad input, not a run-time failure.
@@ -312,8 +325,11 @@ void LearnerProcess::Impl::BuildAgent() {
   char name[32];
   std::snprintf(name, sizeof(name), "/learner_%02d.csv", options_.member);
   const bool resumed_run = run_.announce.resume_set >= 0;
-  // A resumed run redoes the episodes after its set.
-  if (resumed_run) CutCsvRows(out_ + name, "episode", run_.announce.resume_set);
+  // A resumed run redoes the episodes after its set (a learner restarted
+  // during it keeps what it wrote since).
+  if (resumed_run && !options_.resume) {
+    CutCsvRows(out_ + name, "episode", run_.announce.resume_set);
+  }
   // A resumed learner (restarted during its run) keeps the rows it wrote.
   episodes_csv_ = std::make_unique<CsvWriter>(
       out_ + name,
@@ -333,8 +349,31 @@ void LearnerProcess::Impl::BuildAgent() {
                member_.learning ? "on" : "off", source.c_str());
 }
 
-void LearnerProcess::Impl::LoadFromSet() {
-  const int64_t set = run_.announce.resume_set;
+std::string LearnerProcess::Impl::LoadRestartPoint() {
+  const std::string own =
+      NewestOwnCheckpoint(config_.checkpoint_dir, options_.member);
+  // The newest committed set with a part of this member.
+  const NewestSet newest = FindNewestSet(out_, options_.member);
+  const ResumeManifest& m = newest.manifest;
+  const std::string part =
+      newest.found
+          ? ResumeDir(out_) + "/" + MemberSetFile(options_.member, m.set)
+          : "";
+  const auto mtime = [](const std::string& path) {
+    struct stat info {};
+    return ::stat(path.c_str(), &info) == 0
+               ? info.st_mtim.tv_sec * 1'000'000'000LL + info.st_mtim.tv_nsec
+               : -1LL;
+  };
+  if (!part.empty() && (own.empty() || mtime(part) >= mtime(own))) {
+    LoadFromSet(m.set, m.transitions);
+    return part;
+  }
+  if (!own.empty()) LoadCheckpoint(own, agent_.get());
+  return own;
+}
+
+void LearnerProcess::Impl::LoadFromSet(int64_t set, int64_t transitions) {
   const std::string dir = ResumeDir(out_);
   const std::string path = dir + "/" + MemberSetFile(options_.member, set);
   if (::access(path.c_str(), F_OK) != 0) {
@@ -352,8 +391,7 @@ void LearnerProcess::Impl::LoadFromSet() {
   Eigen::VectorXd obs(obs_dim_), action(action_dim_), next_obs(obs_dim_);
   ReadTransitionRecord(
       dir + "/" + kTransitionRecordFile, run_.announce.run_id, obs_dim_,
-      action_dim_, run_.announce.resume_transitions,
-      [&](const RecordedTransition& t) {
+      action_dim_, transitions, [&](const RecordedTransition& t) {
         if (!std::isfinite(t.reward)) return;
         for (int i = 0; i < obs_dim_; ++i) {
           obs[i] = t.observation[static_cast<size_t>(i)];

@@ -35,6 +35,13 @@ void CheckpointRound::OnDone(const checkpoint_done_t& msg) {
   }
 }
 
+bool CheckpointRound::MemberLost(int member) {
+  const auto it = std::find(members_.begin(), members_.end(), member);
+  if (it == members_.end() || member_files_.count(member) != 0) return false;
+  members_.erase(it);
+  return true;
+}
+
 CheckpointRound::Wait CheckpointRound::Poll(int64_t now_us) {
   if (!failure_.empty()) return Wait::kFailed;
   if (arbiter_done_ && member_files_.size() == members_.size()) {

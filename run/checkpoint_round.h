@@ -34,6 +34,11 @@ class CheckpointRound {
   /// repeats, change nothing.
   void OnDone(const checkpoint_done_t& msg);
 
+  /// `member` was lost while the set was written (the arbiter no longer
+  /// waits for it): the set goes on without its part. True when it was
+  /// still awaited.
+  bool MemberLost(int member);
+
   const run_checkpoint_t& request() const { return request_; }
   const std::vector<int>& members() const { return members_; }
   /// The files written, relative to the run folder's resume/ (when the

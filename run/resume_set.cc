@@ -174,7 +174,7 @@ void WriteManifest(const std::string& resume_dir,
                       FormatManifest(manifest));
 }
 
-NewestSet FindNewestSet(const std::string& run_folder) {
+NewestSet FindNewestSet(const std::string& run_folder, int member) {
   NewestSet newest;
   const std::string dir = ResumeDir(run_folder);
   std::vector<int64_t> sets;
@@ -192,6 +192,10 @@ NewestSet FindNewestSet(const std::string& run_folder) {
       if (m.set != set) {
         throw std::runtime_error("manifest '" + path + "' names set " +
                                  std::to_string(m.set));
+      }
+      if (member >= 0 && std::find(m.members.begin(), m.members.end(),
+                                   member) == m.members.end()) {
+        continue;  // a set without this member's part
       }
       for (const SetFile& f : m.files) {
         const SetFile found = DescribeSetFile(dir, f.name);
@@ -212,16 +216,71 @@ NewestSet FindNewestSet(const std::string& run_folder) {
   return newest;
 }
 
-void RemoveSetsBefore(const std::string& resume_dir, int64_t set) {
+namespace {
+
+// Removes the files of the sets older than `before` that `keep` does not
+// name, manifests first.
+void RemoveSets(const std::string& resume_dir, int64_t before,
+                const std::vector<int64_t>& keep) {
   std::vector<std::string> names = ListDir(resume_dir);
-  // Manifests first: a set is gone before any of its files is.
   std::stable_partition(names.begin(), names.end(), [](const std::string& n) {
     return n.find(".manifest") != std::string::npos;
   });
   for (const std::string& name : names) {
     const int64_t of = SetOf(name);
-    if (of >= 0 && of < set) ::unlink((resume_dir + "/" + name).c_str());
+    if (of >= 0 && of < before &&
+        std::find(keep.begin(), keep.end(), of) == keep.end()) {
+      ::unlink((resume_dir + "/" + name).c_str());
+    }
   }
+}
+
+}  // namespace
+
+void PruneSets(const std::string& resume_dir, const ResumeManifest& newest,
+               int num_members) {
+  std::vector<int> uncovered;  // members without a part in a kept set yet
+  for (int m = 0; m < num_members; ++m) {
+    if (std::find(newest.members.begin(), newest.members.end(), m) ==
+        newest.members.end()) {
+      uncovered.push_back(m);
+    }
+  }
+  std::vector<int64_t> older;
+  for (const std::string& name : ListDir(resume_dir)) {
+    if (name.compare(0, 4, "set_") == 0 && SetOf(name) >= 0 &&
+        SetOf(name) < newest.set &&
+        name.find(".manifest") != std::string::npos) {
+      older.push_back(SetOf(name));
+    }
+  }
+  std::sort(older.rbegin(), older.rend());
+  std::vector<int64_t> keep;
+  for (int64_t set : older) {
+    if (uncovered.empty()) break;
+    try {
+      const std::string path = resume_dir + "/" + ManifestFile(set);
+      const ResumeManifest m = ParseManifest(ReadFile(path), path);
+      bool needed = false;
+      for (size_t i = 0; i < uncovered.size();) {
+        if (std::find(m.members.begin(), m.members.end(), uncovered[i]) !=
+            m.members.end()) {
+          needed = true;
+          uncovered.erase(uncovered.begin() + static_cast<long>(i));
+        } else {
+          ++i;
+        }
+      }
+      if (needed) keep.push_back(set);
+    } catch (const std::runtime_error&) {
+      // An unreadable manifest keeps nothing.
+    }
+  }
+  RemoveSets(resume_dir, newest.set, keep);
+}
+
+void RemoveSetsBefore(const std::string& resume_dir, int64_t set) {
+  RemoveSets(resume_dir, set, {});
 }
 
 std::string FrameStateFile(const char (&magic)[9], const std::string& payload) {

@@ -69,17 +69,26 @@ void WriteManifest(const std::string& resume_dir,
                    const ResumeManifest& manifest);
 
 /// The newest committed set of a run folder whose files all match its
-/// manifest; `refused` says why each newer manifest was passed over.
+/// manifest (with `member` >= 0: the newest that holds that member's
+/// part); `refused` says why each newer manifest was passed over.
 struct NewestSet {
   bool found = false;
   ResumeManifest manifest;
   std::vector<std::string> refused;
 };
-NewestSet FindNewestSet(const std::string& run_folder);
+NewestSet FindNewestSet(const std::string& run_folder, int member = -1);
 
-/// Removes the files of every set older than `set` from `resume_dir`
-/// (manifests first, so that no half set looks whole); errors are ignored:
-/// an old set left behind is only disk space.
+/// After set `newest` was committed: removes every older set from
+/// `resume_dir`, except the newest one holding the part of each of the
+/// run's `num_members` members that has none in `newest` (a member lost
+/// while it was written restarts from that part). Manifests go first, so
+/// that no half set looks whole; errors are ignored (an old set left
+/// behind is only disk space).
+void PruneSets(const std::string& resume_dir, const ResumeManifest& newest,
+               int num_members);
+
+/// Removes the files of every set older than `set` from `resume_dir`, as
+/// PruneSets does (for a learner keeping a folder of its own).
 void RemoveSetsBefore(const std::string& resume_dir, int64_t set);
 
 /// Frames a state file: 8-byte magic, u32 kResumeFormatVersion, payload,

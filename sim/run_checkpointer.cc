@@ -43,7 +43,8 @@ bool RunCheckpointer::Due(bool test_episode, int64_t learning_episodes) const {
 
 std::string RunCheckpointer::Take(SimCheckpoint state, std::vector<int> members,
                                   int64_t last_step,
-                                  const std::function<bool()>& serve) {
+                                  const std::function<bool()>& serve,
+                                  const std::function<bool(int)>& alive) {
   const int64_t started = MonotonicMicros();
   std::string failure;
   try {
@@ -64,6 +65,14 @@ std::string RunCheckpointer::Take(SimCheckpoint state, std::vector<int> members,
       if (!serve()) {
         failure = "stopped while it was written";
         break;
+      }
+      for (int m : std::vector<int>(round_->members())) {
+        if (!alive(m) && round_->MemberLost(m)) {
+          std::fprintf(stderr,
+                       "[sim] member %d was lost while checkpoint set %lld "
+                       "was written: the set goes on without its part\n",
+                       m, static_cast<long long>(state.set));
+        }
       }
       wait = round_->Poll(MonotonicMicros());
       if (wait == CheckpointRound::Wait::kResend) {
@@ -97,18 +106,19 @@ std::string RunCheckpointer::Take(SimCheckpoint state, std::vector<int> members,
         }
       }
       WriteManifest(resume_dir_, manifest);
-      RemoveSetsBefore(resume_dir_, state.set);
+      PruneSets(resume_dir_, manifest, options_.num_members);
     }
   } catch (const std::runtime_error& e) {
     failure = e.what();
   }
+  const size_t written_members = round_ ? round_->members().size() : 0;
   round_.reset();
   if (failure.empty()) {
     sets_written_++;
     std::fprintf(stderr,
                  "[sim] checkpoint set %lld written (%zu members, %lld "
                  "transitions) in %s s\n",
-                 static_cast<long long>(state.set), members.size(),
+                 static_cast<long long>(state.set), written_members,
                  static_cast<long long>(state.transitions),
                  FormatShort((MonotonicMicros() - started) * 1e-6, 3).c_str());
     return "";

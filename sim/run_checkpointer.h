@@ -27,6 +27,7 @@ class RunCheckpointer {
     int64_t run_id = 0;
     int observation_dim = 0;
     int action_dim = 0;
+    int num_members = 0;
     int every_episodes = 0;  // run.checkpoint_every_episodes
     int64_t resend_us = 0;
     int64_t timeout_us = 0;  // a round's answers must come within this
@@ -47,10 +48,12 @@ class RunCheckpointer {
 
   /// Takes set `state.set` from the processes in `members` and the
   /// arbiter; `serve` serves the bus for a while and returns false on a
-  /// stop. Returns "" when the set was committed, else why not (the run
+  /// stop; a member for which `alive` turns false meanwhile has no part in
+  /// the set. Returns "" when the set was committed, else why not (the run
   /// goes on; the previous set stays).
   std::string Take(SimCheckpoint state, std::vector<int> members,
-                   int64_t last_step, const std::function<bool()>& serve);
+                   int64_t last_step, const std::function<bool()>& serve,
+                   const std::function<bool(int)>& alive);
 
   int64_t sets_written() const { return sets_written_; }
   int64_t sets_failed() const { return sets_failed_; }

@@ -343,6 +343,7 @@ void SimProcess::Impl::PrepareRunFolder() {
     options.run_id = config_.run_id;
     options.observation_dim = env_->Spec().encoded_dim;
     options.action_dim = env_->Spec().action_dim;
+    options.num_members = config_.num_members();
     options.every_episodes = config_.checkpoint_every_episodes;
     options.resend_us = static_cast<int64_t>(config_.resend_ms * 1000);
     options.timeout_us = kCheckpointTimeoutUs;
@@ -407,12 +408,16 @@ void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
       members.push_back(m);
     }
   }
-  const std::string failure =
-      checkpointer_->Take(state, members, step_ - 1, [this] {
+  const std::string failure = checkpointer_->Take(
+      state, members, step_ - 1,
+      [this] {
         CheckStall();
         MaybeAnnounce();
         bus_->HandleTimeout(kPollMs);
         return !StopRequested();
+      },
+      [this](int m) {
+        return live_.empty() || live_[static_cast<size_t>(m)] != 0;
       });
   if (!failure.empty() && checkpoint_failure_.empty()) {
     checkpoint_failure_ = failure;

@@ -104,9 +104,9 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
   tmux.Start("top", "--lcm-url '" + url + "' --interval 0.1");
   ASSERT_TRUE(WaitFor(
       [&] { return Contains(tmux.Capture("top"), "waiting for a run"); }, 10));
-  Background script(
-      LaunchLocal() + SmallRun(4, 12000, 7911, 911) + " --run.out " + run,
-      dir + "/script.txt");
+  Background script(LaunchLocal() + SmallRun(4, 12000, 7911, 911) +
+                        " --no-restart --run.out " + run,
+                    dir + "/script.txt");
   std::string screen;
   ASSERT_TRUE(WaitFor(
       [&] {

@@ -24,9 +24,9 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
   // must go on well after that at its fastest: 15 s at 1000 steps/s. With
   // 6000 steps the run ended first in 4 runs of 5 on a fast machine.
   constexpr int kEpisodes = 225;
-  Background script(
-      LaunchLocal() + SmallRun(4, 15000, 7821, 821) + " --run.out " + run,
-      dir + "/script.txt");
+  Background script(LaunchLocal() + SmallRun(4, 15000, 7821, 821) +
+                        " --no-restart --run.out " + run,
+                    dir + "/script.txt");
   const auto episodes_done = [&] {
     return static_cast<int>(ReadCsv(run + "/episodes.csv").size()) - 1;
   };
@@ -99,6 +99,85 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
   EXPECT_EQ(episodes.front(), 0);
   EXPECT_EQ(episodes.back(), kEpisodes - 1);
   EXPECT_FALSE(ReadText(run + "/checkpoints/member_02.ckpt").empty());
+}
+
+// Self-healing (docs/resume.md): run_local.sh restarts a learner that
+// dies, from its part of the newest whole-run checkpoint set, and says so.
+TEST(LearnerFaultTest, AKilledLearnerIsRestartedFromTheNewestSetTwice) {
+  const std::string dir = FreshDir("learnerrestart");
+  const std::string run = dir + "/run";
+  Background script(LaunchLocal() + SmallRun(4, 20000, 7822, 822) +
+                        " --run.checkpoint_every_episodes 2 --run.out " + run,
+                    dir + "/script.txt");
+  const auto episodes_done = [&] {
+    return static_cast<int>(ReadCsv(run + "/episodes.csv").size()) - 1;
+  };
+  const std::string log = run + "/logs/learner_02.log";
+  for (int kill_number = 1; kill_number <= 2; ++kill_number) {
+    SCOPED_TRACE("kill " + std::to_string(kill_number));
+    // Running, past a set (the first time), or back after its restart.
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          const auto pids =
+              FindProcesses({"hbf-learner", "--member 2", "7822"});
+          const std::string text = ReadText(log);
+          size_t joined = 0;
+          for (size_t at = 0;
+               (at = text.find("] joined run", at)) != std::string::npos;
+               ++at) {
+            ++joined;
+          }
+          return episodes_done() >= 4 && pids.size() == 1 &&
+                 joined == static_cast<size_t>(kill_number) &&
+                 Contains(ReadText(run + "/logs/sim.log"),
+                          "checkpoint set 2 written");
+        },
+        90))
+        << script.Output();
+    const auto pids = FindProcesses({"hbf-learner", "--member 2", "7822"});
+    ASSERT_EQ(pids.size(), 1u);
+    ASSERT_EQ(kill(pids[0], SIGKILL), 0);
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          return Contains(script.Output(),
+                          "restart " + std::to_string(kill_number) + " of 3");
+        },
+        10))
+        << script.Output();
+  }
+  // Lost for a while, back, the run completes: exit 4 as for any member the
+  // run went on without for a while, never "completed without member 2".
+  EXPECT_EQ(script.Wait(240), 4) << script.Output();
+  const std::string output = script.Output();
+  EXPECT_TRUE(Contains(output,
+                       "learner 2 was killed by signal 9; restarting it in 1 "
+                       "s from its newest checkpoint (restart 1 of 3)"))
+      << output;
+  EXPECT_TRUE(Contains(output, "in 2 s from its newest checkpoint (restart 2"))
+      << output;
+  EXPECT_FALSE(Contains(output, "completed without member(s)")) << output;
+  const std::string summary = ReadText(run + "/summary.txt");
+  EXPECT_TRUE(Contains(summary,
+                       "learner 2 was restarted 2 times (was killed by signal "
+                       "9; was killed by signal 9)"))
+      << summary;
+  EXPECT_EQ(
+      ReadText(run + "/status").rfind("completed, but member 2 was lost", 0),
+      0u)
+      << ReadText(run + "/status");
+  // It came back from its part of a set both times (a set written while it
+  // was down has none; the set before is kept for it), its memory from the
+  // run's record.
+  const std::string text = ReadText(log);
+  const std::string from =
+      "from its last checkpoint " + run + "/resume/member_02.set_";
+  const size_t first = text.find(from);
+  ASSERT_NE(first, std::string::npos) << text;
+  EXPECT_NE(text.find(from, first + 1), std::string::npos) << text;
+  // Its rows: every episode once it was back, to the last one.
+  const auto episodes = Column(ReadCsv(run + "/learner_02.csv"), "episode");
+  ASSERT_FALSE(episodes.empty());
+  EXPECT_EQ(episodes.back(), episodes_done() - 1);
 }
 
 }  // namespace

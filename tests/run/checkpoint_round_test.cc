@@ -85,5 +85,20 @@ TEST(CheckpointRoundTest, ASilentPartTimesOutNamingWho) {
             "no answer from the arbiter, member 0, member 2 within 5 s");
 }
 
+TEST(CheckpointRoundTest, AMemberLostMeanwhileHasNoPartInTheSet) {
+  CheckpointRound round(Request(), {0, 1, 2}, 0, kResendUs, kTimeoutUs);
+  round.OnDone(Done(0));
+  round.OnDone(Done(-1));
+  EXPECT_FALSE(round.MemberLost(0));  // it already wrote its part
+  EXPECT_FALSE(round.MemberLost(9));  // never asked
+  EXPECT_TRUE(round.MemberLost(1));
+  EXPECT_EQ(round.Poll(1), CheckpointRound::Wait::kWaiting);
+  round.OnDone(Done(2));
+  EXPECT_EQ(round.Poll(2), CheckpointRound::Wait::kDone);
+  EXPECT_EQ(round.members(), (std::vector<int>{0, 2}));
+  EXPECT_EQ(round.Files(),
+            (std::vector<std::string>{"member_0", "member_2", "arbiter"}));
+}
+
 }  // namespace
 }  // namespace hbf

@@ -161,5 +161,32 @@ TEST(ResumeSetTest, StateFilesAreFramedAndChecked) {
   EXPECT_THROW(ReadStateFile(path + ".missing", kMagic), std::runtime_error);
 }
 
+// A set written while a member was lost has no part of it: the set before,
+// which has, stays for that member's restart; every other older set goes.
+TEST(ResumeSetTest, PruningKeepsTheNewestPartOfAMemberTheNewestSetLacks) {
+  const std::string run = FreshRun("prune");
+  const std::string dir = ResumeDir(run);
+  CommitSet(run, 10);
+  CommitSet(run, 20);
+  ResumeManifest without_1 = CommitSet(run, 30);
+  without_1.members = {0};
+  WriteManifest(dir, without_1);
+  PruneSets(dir, without_1, 2);
+  EXPECT_FALSE(Exists(dir + "/" + ManifestFile(10)));
+  EXPECT_FALSE(Exists(dir + "/" + MemberSetFile(1, 10)));
+  EXPECT_TRUE(Exists(dir + "/" + ManifestFile(20)));
+  EXPECT_TRUE(Exists(dir + "/" + MemberSetFile(1, 20)));
+  EXPECT_EQ(FindNewestSet(run).manifest.set, 30);
+  EXPECT_EQ(FindNewestSet(run, 1).manifest.set, 20);
+  EXPECT_EQ(FindNewestSet(run, 0).manifest.set, 30);
+  EXPECT_FALSE(FindNewestSet(run, 5).found);
+  // Once a newer set has member 1 again, the old one goes.
+  const ResumeManifest all = CommitSet(run, 40);
+  PruneSets(dir, all, 2);
+  EXPECT_FALSE(Exists(dir + "/" + ManifestFile(20)));
+  EXPECT_FALSE(Exists(dir + "/" + ManifestFile(30)));
+  EXPECT_TRUE(Exists(dir + "/" + ManifestFile(40)));
+}
+
 }  // namespace
 }  // namespace hbf
