@@ -294,6 +294,12 @@ void ArbiterProcess::Impl::OnStep(const step_t& msg) {
   } else if (verdict == Verdict::kIgnored) {
     ignored_++;  // duplicate or old step message
   }
+  if (!msg.needs_action && msg.episode > last_episode_written_) {
+    // The episode's end, in order with its steps (the same channel): its
+    // rows hold exactly its decisions, whenever the result message comes.
+    last_episode_written_ = msg.episode;
+    WriteEpisodeRows(msg.episode, msg.test);
+  }
 }
 
 void ArbiterProcess::Impl::Decide() {
@@ -485,7 +491,9 @@ void ArbiterProcess::Impl::Subscribe() {
       });
   bus_->Subscribe<episode_result_t>(
       kEpisodeChannel, [this](const episode_result_t& msg, const std::string&) {
-        // Sent several times by the sim: write each episode once, in order.
+        // Normally written at the episode's end step; this is for an end
+        // whose three copies were all lost. Sent several times by the sim:
+        // write each episode once, in order.
         if (msg.episode <= last_episode_written_) return;
         last_episode_written_ = msg.episode;
         WriteEpisodeRows(msg.episode, msg.test);

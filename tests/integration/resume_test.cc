@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -81,6 +82,14 @@ std::vector<int> Manifests(const std::string& run) {
   return sets;
 }
 
+// The newest set committed in `run` (a run killed between committing a set
+// and removing the one before holds both); -1 when none.
+int NewestManifest(const std::string& run) {
+  int newest = -1;
+  for (int set : Manifests(run)) newest = std::max(newest, set);
+  return newest;
+}
+
 // Waits until `run` committed a set with a number of at least `at_least`.
 bool WaitForSet(const std::string& run, int at_least) {
   for (int i = 0; i < 600; ++i) {
@@ -111,6 +120,10 @@ void ExpectSameRun(const std::string& reference, const std::string& resumed) {
   EXPECT_GT(actions.size(), 1000u);
   EXPECT_TRUE(actions == ReadText(resumed + "/actions.csv"))
       << "actions.csv differs";
+  // The arbiter's rows too: written at each episode's end step, in order.
+  EXPECT_TRUE(ReadText(reference + "/arbiter.csv") ==
+              ReadText(resumed + "/arbiter.csv"))
+      << "arbiter.csv differs";
   for (const char* file : {"/results.csv", "/episodes.csv"}) {
     const auto a = WithoutWallTime(reference + file);
     EXPECT_GT(a.size(), 10u) << file;
@@ -151,10 +164,10 @@ TEST(ResumeTest, KilledAtARandomMomentThenStoppedResumesBitIdentical) {
 
   // 2. Resumed, then stopped with Ctrl-C (SIGINT to the whole group) once
   //    it wrote a set of its own.
-  const std::vector<int> before = Manifests(run);
-  ASSERT_EQ(before.size(), 1u);
+  const int before = NewestManifest(run);
+  ASSERT_GE(before, 1);
   pid = StartGroup("--resume " + run, dir + "/part2.txt");
-  ASSERT_TRUE(WaitForSet(run, before[0] + 1)) << ReadText(dir + "/part2.txt");
+  ASSERT_TRUE(WaitForSet(run, before + 1)) << ReadText(dir + "/part2.txt");
   ASSERT_EQ(kill(-pid, SIGINT), 0);
   EXPECT_EQ(WaitExit(pid), 3) << ReadText(dir + "/part2.txt");
   EXPECT_EQ(ReadText(run + "/status").rfind("stopped: ", 0), 0u)
@@ -185,8 +198,9 @@ TEST(ResumeTest, AnIncompleteOrDamagedNewestSetResumesFromThePreviousOne) {
   ASSERT_TRUE(WaitForSet(run, 20)) << ReadText(dir + "/part1.txt");
   ASSERT_EQ(kill(-pid, SIGKILL), 0);
   WaitExit(pid);
-  const std::vector<int> sets = Manifests(run);
-  ASSERT_EQ(sets.size(), 1u);
+  // The newest set is the one to damage copies of.
+  const std::vector<int> sets = {NewestManifest(run)};
+  ASSERT_GE(sets[0], 20);
   const std::string resume = run + "/resume/";
   char old_name[64], new_name[64];
   // A later set whose files were written but not its manifest, and one
@@ -275,8 +289,16 @@ TEST(ResumeTest, BadResumesAreRefusedAndChangeNothing) {
   ExpectRefused(run, "", "the run was started with other versions");
   std::ofstream(run + "/versions.txt") << versions;
   // Its only set damaged.
+  // Its only set (the one before removed once it was committed).
   const std::vector<int> sets = Manifests(run);
-  ASSERT_EQ(sets.size(), 1u);
+  ASSERT_GE(sets.size(), 1u);
+  for (int set : sets) {
+    if (set != NewestManifest(run)) {
+      char old[64];
+      std::snprintf(old, sizeof(old), "/resume/set_%06d.manifest", set);
+      std::remove((run + old).c_str());
+    }
+  }
   char name[64];
   std::snprintf(name, sizeof(name), "/resume/sim.set_%06d.state", sets[0]);
   const std::string state = ReadText(run + name);
