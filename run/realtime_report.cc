@@ -32,20 +32,25 @@ int64_t OwedUpdates(int64_t transitions, int64_t observation_steps,
   return (since_warmup * replay_steps + batch_size - 1) / batch_size;
 }
 
-RealtimeReport::RealtimeReport(const std::string& folder, int num_members)
+RealtimeReport::RealtimeReport(const std::string& folder, int num_members,
+                               bool append)
     : n_(num_members), episode_start_(static_cast<size_t>(num_members)) {
+  const CsvWriter::Mode mode =
+      append ? CsvWriter::Mode::kAppend : CsvWriter::Mode::kTruncate;
   ticks_csv_ = std::make_unique<CsvWriter>(
       folder + "/ticks.csv",
       std::vector<std::string>{"step", "episode", "test", "tick_late_us",
                                "latency_us", "source", "published_us",
-                               "monitor_ran", "wakeup_lead_us"});
+                               "monitor_ran", "wakeup_lead_us"},
+      mode);
   episodes_csv_ = std::make_unique<CsvWriter>(
       folder + "/realtime.csv",
       std::vector<std::string>{
           "episode", "test", "ticks", "tick_late_p50_us", "tick_late_p99_us",
           "tick_late_max_us", "latency_p50_us", "latency_p99_us",
           "latency_max_us", "missed", "late_actions", "skipped_ticks",
-          "late_proposals", "update_share_min", "update_share_mean"});
+          "late_proposals", "update_share_min", "update_share_mean"},
+      mode);
 }
 
 void RealtimeReport::OnTick(const TickRecord& tick) {

@@ -56,7 +56,10 @@ struct MemberTiming {
 class RealtimeReport {
  public:
   /// Creates (truncates) both files in `folder`, which must exist.
-  RealtimeReport(const std::string& folder, int num_members);
+  /// With `append` (a resumed run) ticks.csv and realtime.csv keep their
+  /// rows.
+  RealtimeReport(const std::string& folder, int num_members,
+                 bool append = false);
 
   /// One tick (docs/real-time.md, "What is measured").
   void OnTick(const TickRecord& tick);

@@ -144,7 +144,8 @@ std::vector<ConfigKey> RunConfigKeys() {
              "came to them more than a period late) completes, but exits 4; "
              "-1 = any number (the status names them either way)"),
       IntKey("run.checkpoint_every_episodes", "10", 0, 1000000,
-             "lockstep: every this many learning episodes the whole run "
+             "built-in environments: every this many learning episodes the "
+             "whole run "
              "writes a checkpoint set into <run.out>/resume/, from which "
              "run_local.sh --resume continues it (docs/resume.md); 0 = "
              "none"),

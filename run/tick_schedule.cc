@@ -19,6 +19,12 @@ void TickSchedule::Start(int64_t origin_us) {
   skipped_ = 0;
 }
 
+void TickSchedule::Restart(int64_t origin_us) {
+  origin_us_ = origin_us;
+  next_index_ = 0;
+  last_due_us_ = origin_us;
+}
+
 int64_t TickSchedule::NextDue(int64_t now_us) {
   const int64_t due = origin_us_ + next_index_ * period_us_;
   if (now_us - due > period_us_) {

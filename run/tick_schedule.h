@@ -23,6 +23,11 @@ class TickSchedule {
   /// Starts the schedule: the first tick is due at `origin_us`.
   void Start(int64_t origin_us);
 
+  /// Starts the schedule anew at `origin_us` after a pause the run chose
+  /// (a whole-run checkpoint between two episodes, docs/resume.md): the
+  /// ticks not fired meanwhile are not skipped ones; the counts go on.
+  void Restart(int64_t origin_us);
+
   /// The due time of the next tick, as seen at `now_us` (skipping the ticks
   /// missed by more than a period).
   int64_t NextDue(int64_t now_us);

@@ -81,9 +81,6 @@ ResumePoint FindResumePoint(const std::string& run_folder,
   if (status.rfind("completed", 0) == 0) {
     refuse("the run is complete (status: " + status + "); nothing to resume");
   }
-  if (config.realtime) {
-    refuse("a real-time run cannot be resumed yet (docs/resume.md)");
-  }
   if (config.external_plant()) {
     refuse(
         "a run with a plant process cannot be resumed yet: the plant "

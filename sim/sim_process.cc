@@ -336,8 +336,7 @@ void SimProcess::Impl::PrepareRunFolder() {
     actions_csv_ =
         std::make_unique<CsvWriter>(config_.out + "/actions.csv", header, mode);
   }
-  if (config_.checkpoint_every_episodes > 0 && !config_.realtime &&
-      !external_) {
+  if (config_.checkpoint_every_episodes > 0 && !external_) {
     RunCheckpointer::Options options;
     options.run_folder = config_.out;
     options.run_id = config_.run_id;
@@ -362,6 +361,8 @@ void SimProcess::Impl::RestoreFromSet() {
   // The arbiter and the learners cut their own files (they may keep them
   // in folders of their own).
   CutCsvRows(out + "/actions.csv", "step", state.next_step);
+  CutCsvRows(out + "/ticks.csv", "step", state.next_step);
+  CutCsvRows(out + "/realtime.csv", "episode", state.set);
   env_->start_state_rng()->SetState(state.env_rng);
   first_episode_ = state.set;
   step_ = state.next_step;
@@ -422,6 +423,9 @@ void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
   if (!failure.empty() && checkpoint_failure_.empty()) {
     checkpoint_failure_ = failure;
   }
+  // Real time: the plant's clock waited for the set between two episodes
+  // (no tick was due); it goes on a period from now.
+  if (ticks_) ticks_->Restart(MonotonicMicros() + WallPeriodUs(config_));
 }
 
 void SimProcess::Impl::WriteStatus(const std::string& status) {
@@ -1113,8 +1117,8 @@ int SimProcess::Impl::Run() {
   if (config_.realtime) StartRealtime();
   PrepareRunFolder();
   if (config_.realtime) {
-    realtime_ =
-        std::make_unique<RealtimeReport>(config_.out, config_.num_members());
+    realtime_ = std::make_unique<RealtimeReport>(
+        config_.out, config_.num_members(), resume_.has_value());
   }
   Subscribe();
   if (config_.realtime) {
@@ -1140,9 +1144,9 @@ int SimProcess::Impl::Run() {
   }
   step_rate_ = StepRate(training_from_);
   start_us_ = MonotonicMicros();
+  if (ticks_) ticks_->Start(start_us_);
   // A resumed run's wall time goes on from the set's.
   if (resume_) start_us_ -= static_cast<int64_t>(resume_->state.wall_s * 1e6);
-  if (ticks_) ticks_->Start(start_us_);
   exchange_->HeardArbiter(MonotonicMicros());
   members_.Start(MonotonicMicros());
   MaybeAnnounce(true);

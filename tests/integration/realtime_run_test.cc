@@ -445,5 +445,62 @@ TEST(RealtimeRunTest, AMemoryMonitorsSamplesWakeTheRunBetweenTicks) {
   EXPECT_LE(announcements, woken + wall_s + 10);
 }
 
+// A real-time run writes whole-run checkpoint sets as a lockstep one does
+// (docs/resume.md): stopped with Ctrl-C after one, it resumes from it with
+// every member's learned state and both histories, and its files go on
+// whole (not bit-identical: real time is not).
+TEST(RealtimeRunTest, AStoppedRunResumesFromItsNewestSet) {
+  const std::string dir = FreshDir("realtime_resume");
+  const std::string run = dir + "/run";
+  Background part1(LaunchLocal() + SmallRun(4, 3000, 7908, 7908) + Realtime() +
+                       " --run.checkpoint_every_episodes 2 --run.out " + run,
+                   dir + "/part1.txt");
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return Contains(ReadText(run + "/logs/sim.log"),
+                        "checkpoint set 5 written");
+      },
+      90))
+      << part1.Output();
+  ASSERT_EQ(kill(-part1.pid(), SIGINT), 0);
+  ASSERT_EQ(part1.Wait(60), 3) << part1.Output();
+  const int stopped_at =
+      static_cast<int>(ReadCsv(run + "/episodes.csv").size());
+  Background part2(LaunchLocal() + "--resume " + run + " --port 7908",
+                   dir + "/part2.txt");
+  const int code = part2.Wait(200);
+  const std::string summary = ReadText(run + "/summary.txt");
+  ASSERT_TRUE(code == 0 || code == 4) << part2.Output();
+  EXPECT_TRUE(
+      Contains(summary, "resumed 1 time; this part from checkpoint set"))
+      << summary;
+  // Every member and the arbiter went on from their parts.
+  for (int m = 0; m < 4; ++m) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/logs/learner_%02d.log", m);
+    EXPECT_TRUE(Contains(ReadText(run + name), "from checkpoint set"))
+        << ReadText(run + name);
+  }
+  EXPECT_TRUE(Contains(ReadText(run + "/logs/arbiter.log"),
+                       "resumed from checkpoint set"));
+  // Each episode once, in order, in every per-episode file; a row per tick.
+  const Rows episodes = ReadCsv(run + "/episodes.csv");
+  ASSERT_EQ(episodes.size(), 46u) << "stopped at " << stopped_at;
+  for (size_t r = 1; r < episodes.size(); ++r) {
+    EXPECT_EQ(episodes[r][0], std::to_string(r - 1));
+  }
+  for (const char* file : {"/realtime.csv", "/learner_00.csv"}) {
+    const Rows rows = ReadCsv(run + file);
+    ASSERT_EQ(rows.size(), episodes.size()) << file;
+    EXPECT_EQ(rows.back()[0], "44") << file;
+  }
+  EXPECT_EQ(ReadCsv(run + "/arbiter.csv").size(), 1u + 45 * 4);
+  EXPECT_EQ(ReadCsv(run + "/ticks.csv").size(),
+            ReadCsv(run + "/actions.csv").size());
+  EXPECT_EQ(ReadCsv(run + "/results.csv").size(), 16u);
+  // The pause for each set is no skipped tick.
+  EXPECT_EQ(SkippedTicks(summary), 0) << summary;
+}
+
 }  // namespace
 }  // namespace hbf

@@ -51,5 +51,20 @@ TEST(TickScheduleDeathTest, ADeadlineOutsideThePeriodIsABug) {
   EXPECT_DEATH(TickSchedule(10'000, 0), "");
 }
 
+// A whole-run checkpoint between two episodes pauses the clock on purpose:
+// the schedule starts anew, the ticks not fired meanwhile are no skips.
+TEST(TickScheduleTest, ARestartAfterAChosenPauseSkipsNothingAndKeepsCounting) {
+  TickSchedule ticks(10'000, 3'000);
+  ticks.Start(0);
+  ticks.Fire(0);
+  ticks.Fire(10'000);
+  ticks.Restart(500'000);
+  EXPECT_EQ(ticks.NextDue(480'000), 500'000);
+  EXPECT_EQ(ticks.Fire(500'100), 100);
+  EXPECT_EQ(ticks.NextDue(501'000), 510'000);
+  EXPECT_EQ(ticks.fired(), 3);
+  EXPECT_EQ(ticks.skipped(), 0);
+}
+
 }  // namespace
 }  // namespace hbf
