@@ -90,18 +90,13 @@ class ArbiterProcess::Impl {
   int k_ = 0;
 
   // Counters.
-  int64_t steps_decided_ = 0;
-  int64_t missing_ = 0;
-  int64_t invalid_ = 0;
+  ArbiterTotals totals_;  // of the run (a resumed run's go on)
   int64_t ignored_ = 0;
-  int64_t safe_actions_ = 0;
   double decide_us_max_ = 0;
   double decide_us_sum_ = 0;
+  int64_t decisions_timed_ = 0;  // by this process (not a resumed run's)
   std::vector<MemberEpisodeStats> episode_stats_;
   int64_t episode_steps_ = 0;
-  std::vector<int64_t> run_active_steps_;
-  std::vector<int64_t> late_;  // per member, run total
-  int64_t run_learning_steps_ = 0;
 
   final_action_t last_action_{};  // repeated when its step is repeated
   int64_t repeated_actions_ = 0;
@@ -116,6 +111,8 @@ class ArbiterProcess::Impl {
   std::unique_ptr<CsvWriter> decisions_csv_;  // final_actions.csv
   std::string out_;
   DuplicateMembers duplicates_;
+  // Members that joined the run late: (member, first step it took part in).
+  std::vector<std::pair<int, int64_t>> joined_at_;
   checkpoint_done_t set_answer_{};  // repeated for repeats of its request
   bool set_answered_ = false;
   PublishWatch publish_watch_;
@@ -155,8 +152,8 @@ void ArbiterProcess::Impl::JoinRun() {
   }
   gathering_ = std::make_unique<ProposalGathering>(n_, k_, rules);
   episode_stats_.assign(static_cast<size_t>(n_), MemberEpisodeStats{});
-  run_active_steps_.assign(static_cast<size_t>(n_), 0);
-  late_.assign(static_cast<size_t>(n_), 0);
+  totals_.active_steps.assign(static_cast<size_t>(n_), 0);
+  totals_.late.assign(static_cast<size_t>(n_), 0);
   out_ = options_.out.empty() ? run_.config.out : options_.out;
   MakeDirectories(out_);
   const bool resumed = run_.announce.resume_set >= 0;
@@ -198,13 +195,8 @@ void ArbiterProcess::Impl::LoadFromSet() {
                                 std::to_string(run_.announce.run_id));
   }
   strategy_->SetMovingAverages(state.learning_average, state.test_average);
-  steps_decided_ = state.steps_decided;
-  missing_ = state.missing;
-  invalid_ = state.invalid;
-  safe_actions_ = state.safe_actions;
-  run_learning_steps_ = state.run_learning_steps;
-  run_active_steps_ = state.run_active_steps;
-  late_ = state.late;
+  strategy_->SetTookPart(state.learning_took_part, state.test_took_part);
+  totals_ = state.totals;
   last_episode_written_ = set - 1;
   // The rows after the set are redone.
   CutCsvRows(out_ + "/arbiter.csv", "episode", set);
@@ -227,13 +219,9 @@ void ArbiterProcess::Impl::OnRunCheckpoint(const run_checkpoint_t& msg) {
     state.next_step = msg.last_step + 1;
     state.learning_average = strategy_->MovingAverage(false);
     state.test_average = strategy_->MovingAverage(true);
-    state.steps_decided = steps_decided_;
-    state.missing = missing_;
-    state.invalid = invalid_;
-    state.safe_actions = safe_actions_;
-    state.run_learning_steps = run_learning_steps_;
-    state.run_active_steps = run_active_steps_;
-    state.late = late_;
+    state.learning_took_part = strategy_->TookPart(false);
+    state.test_took_part = strategy_->TookPart(true);
+    state.totals = totals_;
     const std::string dir = ResumeDir(out_);
     const std::string file = ArbiterStateFile(msg.set);
     try {
@@ -259,7 +247,7 @@ void ArbiterProcess::Impl::OnProposal(const proposal_t& msg) {
   ignored_++;  // unknown member, late, replayed, far ahead, or duplicate
   if (verdict == ProposalGathering::ProposalVerdict::kStale) {
     // Its step was decided without it: never used for a later step.
-    late_[static_cast<size_t>(msg.member)]++;
+    totals_.late[static_cast<size_t>(msg.member)]++;
     episode_stats_[static_cast<size_t>(msg.member)].late++;
   }
 }
@@ -354,20 +342,33 @@ void ArbiterProcess::Impl::Decide() {
     decisions_csv_->WriteRow(row);
   }
 
+  for (int m : d.joined) {
+    // It joined the run late (docs/strategies.md, "Members that join late").
+    std::fprintf(stderr,
+                 "[arbiter] member %d joined at step %lld (%s history): its "
+                 "moving average starts at %s, the lowest of the members "
+                 "before it\n",
+                 m, static_cast<long long>(closed.step),
+                 closed.test ? "test" : "learning",
+                 FormatShort(d.moving_average[m]).c_str());
+    if (!closed.test) joined_at_.emplace_back(m, closed.step);
+  }
+
   // Book-keeping.
-  steps_decided_++;
-  missing_ += d.num_missing;
-  invalid_ += d.num_invalid;
-  if (d.safe) safe_actions_++;
+  totals_.steps_decided++;
+  totals_.missing += d.num_missing;
+  totals_.invalid += d.num_invalid;
+  if (d.safe) totals_.safe_actions++;
   decide_us_sum_ += static_cast<double>(decided - start);
+  decisions_timed_++;
   decide_us_max_ =
       std::max(decide_us_max_, static_cast<double>(decided - start));
   episode_steps_++;
   for (int id : d.active)
     episode_stats_[static_cast<size_t>(id)].active_steps++;
   if (!closed.test) {
-    run_learning_steps_++;
-    for (int id : d.active) run_active_steps_[static_cast<size_t>(id)]++;
+    totals_.learning_steps++;
+    for (int id : d.active) totals_.active_steps[static_cast<size_t>(id)]++;
   }
   for (int m = 0; m < n_; ++m) {
     const ProposalStatus s = d.received[static_cast<size_t>(m)];
@@ -403,17 +404,17 @@ void ArbiterProcess::Impl::PublishStatus(bool force) {
   msg.utime = WallMicros();
   msg.run_id = joined_ ? run_.announce.run_id : 0;
   msg.state = state_;
-  msg.steps_decided = steps_decided_;
-  msg.missing = missing_;
-  msg.invalid = invalid_;
+  msg.steps_decided = totals_.steps_decided;
+  msg.missing = totals_.missing;
+  msg.invalid = totals_.invalid;
   msg.ignored = ignored_;
-  msg.safe_actions = safe_actions_;
+  msg.safe_actions = totals_.safe_actions;
   msg.num_members = n_;
   msg.live.resize(static_cast<size_t>(n_));
   for (int m = 0; m < n_; ++m) {
     msg.live[static_cast<size_t>(m)] = gathering_->Waited(m, now);
   }
-  msg.late = late_;
+  msg.late = totals_.late;
   bus_->Publish(kArbiterStatusChannel, msg);
   if (state_ == arbiter_status_t::READY && ready_timer_.Due(now)) {
     // Repeated until the run starts: a lost ready must not stall the start.
@@ -425,11 +426,11 @@ void ArbiterProcess::Impl::PublishStatus(bool force) {
 void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
   std::string text = "outcome " + outcome + "\n";
   text += "strategy " + DescribeStrategy(run_.config.strategy) + "\n";
-  text += "steps_decided " + std::to_string(steps_decided_) + "\n";
-  text += "member_steps_missing " + std::to_string(missing_) + "\n";
-  text += "proposals_invalid " + std::to_string(invalid_) + "\n";
+  text += "steps_decided " + std::to_string(totals_.steps_decided) + "\n";
+  text += "member_steps_missing " + std::to_string(totals_.missing) + "\n";
+  text += "proposals_invalid " + std::to_string(totals_.invalid) + "\n";
   text += "proposals_ignored " + std::to_string(ignored_) + "\n";
-  text += "safe_actions " + std::to_string(safe_actions_) + "\n";
+  text += "safe_actions " + std::to_string(totals_.safe_actions) + "\n";
   text += "actions_repeated " + std::to_string(repeated_actions_) + "\n";
   text += "stalls " + std::to_string(stalls_) + "\n";
   text += "bus_undecodable " +
@@ -441,23 +442,28 @@ void ArbiterProcess::Impl::WriteSummary(const std::string& outcome) {
   text += "bus_publish_errors " +
           std::to_string(bus_->counters().publish_errors.load()) + "\n";
   text += "duplicate_members " + std::to_string(duplicates_.count()) + "\n";
-  text +=
-      "decide_us_mean " +
-      FormatShort(steps_decided_ > 0 ? decide_us_sum_ / steps_decided_ : 0) +
-      "\n";
+  for (const auto& [member, step] : joined_at_) {
+    text += "member " + std::to_string(member) + " joined_at_step " +
+            std::to_string(step) + "\n";
+  }
+  text += "decide_us_mean " +
+          FormatShort(decisions_timed_ > 0 ? decide_us_sum_ / decisions_timed_
+                                           : 0) +
+          "\n";
   text += "decide_us_max " + FormatShort(decide_us_max_) + "\n";
   for (int m = 0; m < n_; ++m) {
-    text += "member " + std::to_string(m) + " active_share_learning " +
-            FormatShort(run_learning_steps_ > 0
-                            ? static_cast<double>(
-                                  run_active_steps_[static_cast<size_t>(m)]) /
-                                  run_learning_steps_
-                            : 0.0) +
-            "\n";
+    text +=
+        "member " + std::to_string(m) + " active_share_learning " +
+        FormatShort(totals_.learning_steps > 0
+                        ? static_cast<double>(
+                              totals_.active_steps[static_cast<size_t>(m)]) /
+                              totals_.learning_steps
+                        : 0.0) +
+        "\n";
   }
   for (int m = 0; m < n_; ++m) {
     text += "member " + std::to_string(m) + " late_proposals " +
-            std::to_string(late_[static_cast<size_t>(m)]) + "\n";
+            std::to_string(totals_.late[static_cast<size_t>(m)]) + "\n";
   }
   WriteFileAtomically(out_ + "/arbiter_summary.txt", text);
 }
@@ -596,9 +602,10 @@ int ArbiterProcess::Impl::Run() {
       stderr,
       "[arbiter] %s: %lld steps decided, %lld member-steps missing, "
       "%lld invalid, %lld ignored, %lld safe actions, %lld publish errors\n",
-      outcome.reason.c_str(), static_cast<long long>(steps_decided_),
-      static_cast<long long>(missing_), static_cast<long long>(invalid_),
-      static_cast<long long>(ignored_), static_cast<long long>(safe_actions_),
+      outcome.reason.c_str(), static_cast<long long>(totals_.steps_decided),
+      static_cast<long long>(totals_.missing),
+      static_cast<long long>(totals_.invalid), static_cast<long long>(ignored_),
+      static_cast<long long>(totals_.safe_actions),
       static_cast<long long>(bus_->counters().publish_errors.load()));
   if (outcome.kind == Outcome::Kind::kFailed) {
     std::fprintf(stderr, "[arbiter] failed: %s\n", outcome.reason.c_str());

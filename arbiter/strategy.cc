@@ -51,6 +51,8 @@ Strategy::Strategy(const StrategyConfig& config, int num_members,
   }
   learning_average_ = Eigen::VectorXd::Zero(num_members_);
   test_average_ = Eigen::VectorXd::Zero(num_members_);
+  learning_took_part_.assign(num_members_, 0);
+  test_took_part_.assign(num_members_, 0);
   actions_ = ActionMatrix::Zero(num_members_, action_dim_);
   normalised_ = ActionMatrix::Zero(num_members_, action_dim_);
   usable_.reserve(num_members_);
@@ -58,6 +60,7 @@ Strategy::Strategy(const StrategyConfig& config, int num_members,
   center_ = Eigen::VectorXd::Zero(action_dim_);
   decision_.action = safe_action_;
   decision_.active.reserve(num_members_);
+  decision_.joined.reserve(num_members_);
   decision_.moving_average = Eigen::VectorXd::Zero(num_members_);
   decision_.score = Eigen::VectorXd::Zero(num_members_);
   decision_.received.assign(num_members_, ProposalStatus::kMissing);
@@ -66,6 +69,20 @@ Strategy::Strategy(const StrategyConfig& config, int num_members,
 void Strategy::Reset() {
   learning_average_.setZero();
   test_average_.setZero();
+  learning_took_part_.assign(num_members_, 0);
+  test_took_part_.assign(num_members_, 0);
+}
+
+void Strategy::SetTookPart(const std::vector<char>& learning,
+                           const std::vector<char>& test) {
+  if (static_cast<int>(learning.size()) != num_members_ ||
+      static_cast<int>(test.size()) != num_members_) {
+    throw std::invalid_argument("took part: need " +
+                                std::to_string(num_members_) +
+                                " entries for both histories");
+  }
+  learning_took_part_ = learning;
+  test_took_part_ = test;
 }
 
 void Strategy::SetMovingAverages(const Eigen::VectorXd& learning,
@@ -95,6 +112,7 @@ const Decision& Strategy::Decide(const ActionMatrix& proposals,
   d.test = test;
   d.safe = false;
   d.active.clear();
+  d.joined.clear();
   d.score.setZero();
   d.num_usable = d.num_missing = d.num_invalid = d.num_clipped = 0;
   usable_.clear();
@@ -145,6 +163,26 @@ const Decision& Strategy::Decide(const ActionMatrix& proposals,
     return d;
   }
 
+  // A member that takes part for the first time after others have (it
+  // joined the run late) starts from the lowest moving average of those,
+  // the worst standing there is: from 0 it would rank first with scores
+  // that are negative (ed) before it has shown anything.
+  std::vector<char>& took_part = test ? test_took_part_ : learning_took_part_;
+  bool started = false;
+  double lowest = 0;
+  for (int i = 0; i < num_members_; ++i) {
+    if (!took_part[i]) continue;
+    lowest = started ? std::min(lowest, history[i]) : history[i];
+    started = true;
+  }
+  for (int i : usable_) {
+    if (took_part[i]) continue;
+    took_part[i] = 1;
+    if (started) {
+      history[i] = lowest;
+      d.joined.push_back(i);
+    }
+  }
   ComputeScores();
   UpdateMovingAverage(d.score, usable_, config_.alpha, history);
   const int count =

@@ -32,6 +32,10 @@ struct Decision {
   int num_missing = 0;
   int num_invalid = 0;  // NaN/inf or flagged invalid by the caller
   int num_clipped = 0;  // usable proposals clipped into the bounds first
+  // Members that took part in this history for the first time after others
+  // had (they joined the run late): their moving average started from the
+  // lowest of those others' (docs/strategies.md, "Members that join late").
+  std::vector<int> joined;
 };
 
 /// The history-based ensemble strategy: the five stages of the framework
@@ -67,7 +71,8 @@ class Strategy {
   const Decision& Decide(const ActionMatrix& proposals,
                          const std::vector<ProposalStatus>& status, bool test);
 
-  /// Sets both moving averages to zero, as at the start of a run.
+  /// Sets both moving averages to zero, as at the start of a run, and
+  /// forgets who took part.
   void Reset();
 
   /// The moving average of learning (test = false) or test episodes, N.
@@ -79,6 +84,16 @@ class Strategy {
   /// finite entries, else std::invalid_argument.
   void SetMovingAverages(const Eigen::VectorXd& learning,
                          const Eigen::VectorXd& test);
+
+  /// Whether each member took part in the learning (test = false) or test
+  /// history so far (had a usable proposal in a step of it), N entries.
+  const std::vector<char>& TookPart(bool test) const {
+    return test ? test_took_part_ : learning_took_part_;
+  }
+  /// Restores TookPart() of both histories (N entries each), e.g. from a
+  /// checkpoint; std::invalid_argument otherwise.
+  void SetTookPart(const std::vector<char>& learning,
+                   const std::vector<char>& test);
 
   /// The safe action: zero clipped to the bounds.
   const Eigen::VectorXd& SafeAction() const { return safe_action_; }
@@ -101,6 +116,8 @@ class Strategy {
   Eigen::VectorXd safe_action_;
   Eigen::VectorXd learning_average_;
   Eigen::VectorXd test_average_;
+  std::vector<char> learning_took_part_;
+  std::vector<char> test_took_part_;
 
   // Per-step scratch, sized at construction.
   ActionMatrix actions_;     // usable proposals, clipped, N × k

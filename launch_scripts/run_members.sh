@@ -15,6 +15,12 @@
 #   --out DIR        folder for these members' files (default:
 #                    runs/members-<A>-<B>-<time>)
 #   --resume         start each member from its checkpoint in DIR, if any
+#                    (its newest: a final or requested one, or its part of a
+#                    whole-run checkpoint set, docs/resume.md)
+#   --join           join a run already in progress (docs/resume.md,
+#                    "Joining a run"): each member from its checkpoint in
+#                    DIR where it has one, else from scratch; the arbiter
+#                    starts its score at the lowest of the members before it
 #   --rejoin-timeout S  seconds a member that lost the sim waits for it to
 #                    come back (default: the run's learner.rejoin_timeout_s)
 #   --build-dir DIR  where hbf was built (default: ./build)
@@ -35,7 +41,7 @@ while [ $# -gt 0 ]; do
     --key-file) [ $# -ge 2 ] || die "--key-file needs a value"; auth+=(--key-file "$2"); shift ;;
     --insecure) auth+=(--insecure) ;;
     --out) [ $# -ge 2 ] || die "--out needs a value"; out=$2; shift ;;
-    --resume) resume=(--resume) ;;
+    --resume|--join) resume=(--resume) ;;
     --rejoin-timeout) [ $# -ge 2 ] || die "--rejoin-timeout needs a value"; rejoin=(--rejoin-timeout "$2"); shift ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
     -h|--help) usage; exit 0 ;;

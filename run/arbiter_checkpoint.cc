@@ -20,12 +20,17 @@ std::string EncodeArbiterCheckpoint(const ArbiterCheckpoint& s) {
   out.I64(s.next_step);
   out.VectorD(s.learning_average);
   out.VectorD(s.test_average);
-  out.I64(s.steps_decided);
-  out.I64(s.missing);
-  out.I64(s.invalid);
-  out.I64(s.safe_actions);
-  out.I64(s.run_learning_steps);
-  for (const std::vector<int64_t>* v : {&s.run_active_steps, &s.late}) {
+  for (const std::vector<char>* v :
+       {&s.learning_took_part, &s.test_took_part}) {
+    out.U64(v->size());
+    for (char x : *v) out.U8(x != 0 ? 1 : 0);
+  }
+  const ArbiterTotals& t = s.totals;
+  for (int64_t x : {t.steps_decided, t.missing, t.invalid, t.safe_actions,
+                    t.learning_steps}) {
+    out.I64(x);
+  }
+  for (const std::vector<int64_t>* v : {&t.active_steps, &t.late}) {
     out.U64(v->size());
     for (int64_t x : *v) out.I64(x);
   }
@@ -44,12 +49,18 @@ ArbiterCheckpoint ReadArbiterCheckpoint(const std::string& path,
   s.test_average.resize(num_members);
   in.VectorD(&s.learning_average, "learning history");
   in.VectorD(&s.test_average, "test history");
-  s.steps_decided = in.I64();
-  s.missing = in.I64();
-  s.invalid = in.I64();
-  s.safe_actions = in.I64();
-  s.run_learning_steps = in.I64();
-  for (std::vector<int64_t>* v : {&s.run_active_steps, &s.late}) {
+  for (std::vector<char>* v : {&s.learning_took_part, &s.test_took_part}) {
+    if (in.U64() != static_cast<uint64_t>(num_members)) {
+      in.Fail("flags for another number of members");
+    }
+    for (int m = 0; m < num_members; ++m) v->push_back(in.U8() != 0);
+  }
+  ArbiterTotals& t = s.totals;
+  for (int64_t* x : {&t.steps_decided, &t.missing, &t.invalid, &t.safe_actions,
+                     &t.learning_steps}) {
+    *x = in.I64();
+  }
+  for (std::vector<int64_t>* v : {&t.active_steps, &t.late}) {
     if (in.U64() != static_cast<uint64_t>(num_members)) {
       in.Fail("counters for another number of members");
     }

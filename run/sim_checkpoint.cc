@@ -30,11 +30,12 @@ std::string EncodeSimCheckpoint(const SimCheckpoint& s) {
   rng.SetState(s.env_rng);
   out.RngState(rng);
   out.F64(s.wall_s);
-  out.I64(s.safe_actions);
-  out.I64(s.missing_member_steps);
-  out.I64(s.decided_learning_steps);
-  out.U64(s.active_count.size());
-  for (int64_t c : s.active_count) out.I64(c);
+  const DecisionTotals& d = s.decisions;
+  out.I64(d.safe_actions);
+  out.I64(d.missing_member_steps);
+  out.I64(d.learning_steps);
+  out.U64(d.active_count.size());
+  for (int64_t c : d.active_count) out.I64(c);
   out.I64(s.resumes);
   return FrameStateFile(kMagic, out.bytes());
 }
@@ -59,12 +60,13 @@ SimCheckpoint ReadSimCheckpoint(const std::string& path) {
   in.RngState(&rng);
   s.env_rng = rng.GetState();
   s.wall_s = in.F64();
-  s.safe_actions = in.I64();
-  s.missing_member_steps = in.I64();
-  s.decided_learning_steps = in.I64();
+  DecisionTotals& d = s.decisions;
+  d.safe_actions = in.I64();
+  d.missing_member_steps = in.I64();
+  d.learning_steps = in.I64();
   const uint64_t members = in.U64();
   if (members > 64) in.Fail("more than 64 members");
-  for (uint64_t i = 0; i < members; ++i) s.active_count.push_back(in.I64());
+  for (uint64_t i = 0; i < members; ++i) d.active_count.push_back(in.I64());
   s.resumes = in.I64();
   if (!in.AtEnd()) in.Fail("unexpected bytes after the state");
   if (s.set < 0 || s.next_step < 0 || s.transitions < 0 ||

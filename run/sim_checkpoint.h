@@ -9,6 +9,15 @@
 
 namespace hbf {
 
+/// What hbf-sim counts of the arbiter's decisions over the whole run (its
+/// summary), which a resumed run goes on from.
+struct DecisionTotals {
+  int64_t safe_actions = 0;
+  int64_t missing_member_steps = 0;
+  int64_t learning_steps = 0;         // decided in learning episodes
+  std::vector<int64_t> active_count;  // per member, learning steps active
+};
+
 /// hbf-sim's part of a whole-run checkpoint set (run/resume_set.h), taken
 /// between two episodes: everything the rest of the run depends on. The
 /// environment itself needs only its start-state generator there, since
@@ -21,11 +30,8 @@ struct SimCheckpoint {
   RunTally tally;
   Rng::FullState env_rng{};
   double wall_s = 0;  // the run's wall time so far (results.csv's wall_s)
-  int64_t safe_actions = 0;
-  int64_t missing_member_steps = 0;
-  int64_t decided_learning_steps = 0;
-  std::vector<int64_t> active_count;  // per member, learning steps active
-  int64_t resumes = 0;                // resumes before this set
+  DecisionTotals decisions;
+  int64_t resumes = 0;  // resumes before this set
 };
 
 /// The framed bytes of sim.set_S.state.

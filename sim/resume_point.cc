@@ -122,7 +122,7 @@ ResumePoint FindResumePoint(const std::string& run_folder,
   if (point.state.set != point.manifest.set ||
       point.state.next_step != point.manifest.next_step ||
       point.state.transitions != point.manifest.transitions ||
-      static_cast<int>(point.state.active_count.size()) !=
+      static_cast<int>(point.state.decisions.active_count.size()) !=
           config.num_members()) {
     refuse("set " + std::to_string(point.manifest.set) +
            ": hbf-sim's state does not match its manifest");

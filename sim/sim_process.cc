@@ -180,10 +180,7 @@ class SimProcess::Impl : public EpisodeDriver {
   std::string failure_;
 
   // What the arbiter said.
-  int64_t safe_actions_ = 0;
-  int64_t missing_member_steps_ = 0;
-  std::vector<int64_t> active_count_;  // learning steps in the active set
-  int64_t decided_learning_steps_ = 0;
+  DecisionTotals decisions_;  // of the run (a resumed run's go on)
   std::unique_ptr<MemberAbsence> absence_;  // members the run went on without
   PublishWatch publish_watch_;
 
@@ -367,10 +364,7 @@ void SimProcess::Impl::RestoreFromSet() {
   first_episode_ = state.set;
   step_ = state.next_step;
   tally_ = state.tally;
-  safe_actions_ = state.safe_actions;
-  missing_member_steps_ = state.missing_member_steps;
-  decided_learning_steps_ = state.decided_learning_steps;
-  active_count_ = state.active_count;
+  decisions_ = state.decisions;
   resumes_ = state.resumes + 1;
   std::fprintf(stderr,
                "[sim] resuming run %lld from checkpoint set %lld: episode "
@@ -397,10 +391,7 @@ void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
   state.tally = tally_;
   state.env_rng = env_->start_state_rng()->GetState();
   state.wall_s = (MonotonicMicros() - start_us_) * 1e-6;
-  state.safe_actions = safe_actions_;
-  state.missing_member_steps = missing_member_steps_;
-  state.decided_learning_steps = decided_learning_steps_;
-  state.active_count = active_count_;
+  state.decisions = decisions_;
   state.resumes = resumes_;
   // The members the arbiter waits for: a lost one has no part to write.
   std::vector<int> members;
@@ -641,16 +632,16 @@ bool SimProcess::Impl::WaitForAction(Eigen::VectorXd* action) {
 }
 
 void SimProcess::Impl::CountDecision(const final_action_t& msg) {
-  if (msg.safe_action) safe_actions_++;
-  missing_member_steps_ += msg.num_missing;
+  if (msg.safe_action) decisions_.safe_actions++;
+  decisions_.missing_member_steps += msg.num_missing;
   if (msg.num_members == config_.num_members()) {
     absence_->OnDecision(msg.received);
   }
   if (!msg.test) {
-    decided_learning_steps_++;
+    decisions_.learning_steps++;
     for (int id : msg.active) {
-      if (id >= 0 && id < static_cast<int>(active_count_.size())) {
-        active_count_[static_cast<size_t>(id)]++;
+      if (id >= 0 && id < static_cast<int>(decisions_.active_count.size())) {
+        decisions_.active_count[static_cast<size_t>(id)]++;
       }
     }
   }
@@ -982,9 +973,9 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
   const size_t window = std::min<size_t>(10, n);
   const double end_performance = tally_.EndPerformance(10);
   int best = -1;
-  for (size_t m = 0; m < active_count_.size(); ++m) {
-    if (best < 0 ||
-        active_count_[m] > active_count_[static_cast<size_t>(best)]) {
+  for (size_t m = 0; m < decisions_.active_count.size(); ++m) {
+    if (best < 0 || decisions_.active_count[m] >
+                        decisions_.active_count[static_cast<size_t>(best)]) {
       best = static_cast<int>(m);
     }
   }
@@ -1002,13 +993,13 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
       window > 0 ? FormatShort(end_performance, 6).c_str() : "-");
   summary += text;
   if (!outcome.completed()) summary += "[sim] " + outcome.status_line() + "\n";
-  if (best >= 0 && decided_learning_steps_ > 0) {
+  if (best >= 0 && decisions_.learning_steps > 0) {
     std::snprintf(text, sizeof(text),
                   "[sim] most often in the active set: member %d, %.1f%% of "
                   "learning steps\n",
                   best,
-                  100.0 * active_count_[static_cast<size_t>(best)] /
-                      decided_learning_steps_);
+                  100.0 * decisions_.active_count[static_cast<size_t>(best)] /
+                      decisions_.learning_steps);
     summary += text;
   }
   std::snprintf(text, sizeof(text),
@@ -1016,8 +1007,8 @@ std::string SimProcess::Impl::PrintSummary(const Outcome& outcome) const {
                 "actions %lld, stale actions %lld, steps resent %lld; bus: "
                 "%lld undecodable, %lld foreign-run, %lld unauthenticated, "
                 "%lld publish errors\n",
-                static_cast<long long>(safe_actions_),
-                static_cast<long long>(missing_member_steps_),
+                static_cast<long long>(decisions_.safe_actions),
+                static_cast<long long>(decisions_.missing_member_steps),
                 static_cast<long long>(exchange_->bad_actions()),
                 static_cast<long long>(exchange_->stale_actions()),
                 static_cast<long long>(exchange_->resent_steps()),
@@ -1089,7 +1080,7 @@ int SimProcess::Impl::Run() {
     throw std::invalid_argument("environment " + config_.env +
                                 " is wider than the protocol allows");
   }
-  active_count_.assign(static_cast<size_t>(config_.num_members()), 0);
+  decisions_.active_count.assign(static_cast<size_t>(config_.num_members()), 0);
   // In real time a member is missing whenever it is late; it is absent
   // only when missing for as long as the arbiter's heartbeat timeout.
   const int64_t absent_after =

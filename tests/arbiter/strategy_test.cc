@@ -245,6 +245,48 @@ TEST(StrategyTest, MovingAverageAfterSeveralSteps) {
   EXPECT_EQ(d->active.front(), 0);  // exact tie with id 1
 }
 
+// A member that joins a run late (missing from its first steps) starts from
+// the lowest moving average of the members before it, not from 0, which
+// with ED scores (all negative) would rank it first at once.
+TEST(StrategyTest, AMemberThatJoinsLateStartsFromTheLowestStanding) {
+  const ActionMatrix a = Column({0.0, 0.25, 0.5, 1.0});  // bounds [-2, 2]
+  Strategy ed(StrategyPreset("M-ED-M"), 4, Vec({-2.0}), Vec({2.0}));
+  std::vector<Status> three = AllUsable(4);
+  three[3] = Status::kMissing;
+  for (int t = 0; t < 5; ++t) {
+    EXPECT_TRUE(ed.Decide(a, three, false).joined.empty());
+  }
+  const Eigen::VectorXd before = ed.MovingAverage(false);
+  EXPECT_EQ(before[3], 0);
+  const double lowest = before.head(3).minCoeff();
+  ASSERT_LT(lowest, 0);
+  const Decision& d = ed.Decide(a, AllUsable(4), false);
+  EXPECT_EQ(d.joined, (std::vector<int>{3}));
+  // Its first step's score is averaged into the lowest standing: it ranks
+  // last, it does not lead the active set.
+  const double centre = (0.0 + 0.25 + 0.5 + 1.0) / 4;
+  const double s3 = -(1.0 - centre) * (1.0 - centre);
+  EXPECT_NEAR(d.moving_average[3], 0.01 * s3 + 0.99 * lowest, 1e-15);
+  EXPECT_NE(d.active.front(), 3);
+  // Once in, it is no newcomer again, also after missing steps.
+  EXPECT_TRUE(ed.Decide(a, three, false).joined.empty());
+  EXPECT_TRUE(ed.Decide(a, AllUsable(4), false).joined.empty());
+  EXPECT_EQ(ed.TookPart(false), (std::vector<char>{1, 1, 1, 1}));
+  // The test history has its own newcomers: at its first step all are.
+  EXPECT_TRUE(ed.Decide(a, three, true).joined.empty());
+  EXPECT_EQ(ed.TookPart(true), (std::vector<char>{1, 1, 1, 0}));
+  // A run that starts with every member (the paper's) never sees one.
+  Strategy fresh(StrategyPreset("M-ED-M"), 4, Vec({-2.0}), Vec({2.0}));
+  EXPECT_TRUE(fresh.Decide(a, AllUsable(4), false).joined.empty());
+  EXPECT_EQ(fresh.MovingAverage(false)[3], 0.01 * s3);
+  // Restored from a checkpoint, the flags go on; Reset forgets them.
+  fresh.SetTookPart(ed.TookPart(false), ed.TookPart(true));
+  EXPECT_EQ(fresh.TookPart(true), ed.TookPart(true));
+  EXPECT_THROW(fresh.SetTookPart({1, 1}, {1, 1}), std::invalid_argument);
+  fresh.Reset();
+  EXPECT_EQ(fresh.TookPart(false), (std::vector<char>{0, 0, 0, 0}));
+}
+
 TEST(StrategyTest, IdenticalProposalsGiveThatAction) {
   Rng rng(7);
   const Eigen::VectorXd lo = Vec({-1.0, -3.0, 0.0});

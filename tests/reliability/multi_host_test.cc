@@ -83,6 +83,54 @@ TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
 // The plant on a host of its own (docs/plants.md): the robot's computer
 // runs hbf-plant, the ensemble runs elsewhere; the run is the one made with
 // the pendulum inside hbf-sim.
+// A member added to a running run from another host (docs/resume.md,
+// "Joining a run"): the run started without it, it joins from scratch, the
+// arbiter admits it at the lowest standing and the run's files say when.
+TEST(MultiHostTest, AMemberJoinsARunningRunFromAnotherHost) {
+  const std::string dir = FreshDir("multihost_join");
+  const std::string key = MakeKey(dir);
+  TestHosts hosts(2, 15);
+  ASSERT_TRUE(hosts.ok());
+  const std::string url = std::string(kGroup) + "7815?ttl=1";
+  const std::string run = dir + "/run";
+  // Members 0-2 here; the run does not wait for member 3.
+  Background sim(
+      hosts.In(1, LaunchLocal() + SmallRun(4, 12000, 7815, 815) +
+                      " --run.start_timeout_s 2 --ttl 1 --key-file " + key +
+                      " --members 0-2 --run.out " + run),
+      dir + "/h1.txt");
+  ASSERT_TRUE(
+      WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 4; }, 90))
+      << sim.Output();
+  Background joiner(hosts.In(2,
+                             "launch_scripts/run_members.sh --join "
+                             "--members 3 --key-file " +
+                                 key + " --lcm-url '" + url +
+                                 "' --run-id 815 --out " + dir + "/h2"),
+                    dir + "/h2.txt");
+  // Started without member 3, which was missing until it joined: exit 4.
+  EXPECT_EQ(sim.Wait(180), 4) << sim.Output();
+  EXPECT_EQ(joiner.Wait(60), 0) << joiner.Output();
+  const std::string arbiter = ReadText(run + "/arbiter_summary.txt");
+  const double joined_at =
+      SummaryValue(run + "/arbiter_summary.txt", "member 3 joined_at_step");
+  EXPECT_GT(joined_at, 300) << arbiter;
+  EXPECT_TRUE(
+      Contains(ReadText(run + "/logs/arbiter.log"), "member 3 joined at step"));
+  EXPECT_TRUE(
+      Contains(ReadText(dir + "/h2/logs/learner_03.log"), "joined run 815"));
+  // Missing before it joined, there after; its own rows from then on.
+  const auto rows = ReadCsv(run + "/arbiter.csv");
+  ASSERT_GT(rows.size(), 8u);
+  EXPECT_EQ(rows.back()[2], "3");
+  EXPECT_EQ(rows.back()[7], "0") << "member 3 missing at the end";
+  EXPECT_EQ(rows[4][2], "3");
+  EXPECT_EQ(rows[4][7], rows[4][3]) << "member 3 there in episode 0";
+  EXPECT_GT(ReadCsv(dir + "/h2/learner_03.csv").size(), 2u);
+  EXPECT_TRUE(Contains(ReadText(run + "/status"), "member 3 was lost for"))
+      << ReadText(run + "/status");
+}
+
 TEST(MultiHostTest, APlantOnAnotherHostRunsAsTheEnvironmentInside) {
   const std::string dir = FreshDir("multihost_plant");
   const std::string key = MakeKey(dir);

@@ -35,10 +35,10 @@ TEST(SimCheckpointTest, EveryFieldRoundTrips) {
   rng.Normal();  // a spare normal pending
   s.env_rng = rng.GetState();
   s.wall_s = 12.5;
-  s.safe_actions = 1;
-  s.missing_member_steps = 2;
-  s.decided_learning_steps = 2500;
-  s.active_count = {10, 20, 30, 40};
+  s.decisions.safe_actions = 1;
+  s.decisions.missing_member_steps = 2;
+  s.decisions.learning_steps = 2500;
+  s.decisions.active_count = {10, 20, 30, 40};
   s.resumes = 2;
   const std::string path = TempPath("sim");
   Write(path, EncodeSimCheckpoint(s));
@@ -55,7 +55,8 @@ TEST(SimCheckpointTest, EveryFieldRoundTrips) {
   EXPECT_EQ(restored.Normal(), rng.Normal());  // the spare, then a new pair
   EXPECT_EQ(restored.NextU64(), rng.NextU64());
   EXPECT_EQ(b.wall_s, 12.5);
-  EXPECT_EQ(b.active_count, s.active_count);
+  EXPECT_EQ(b.decisions.active_count, s.decisions.active_count);
+  EXPECT_EQ(b.decisions.missing_member_steps, 2);
   EXPECT_EQ(b.resumes, 2);
 }
 
@@ -81,22 +82,27 @@ TEST(ArbiterCheckpointTest, BothHistoriesAndTheCountersRoundTrip) {
   s.next_step = 808;
   s.learning_average = Eigen::Vector3d(-0.25, 1.0 / 3, 7);
   s.test_average = Eigen::Vector3d(0, -1, 2);
-  s.steps_decided = 800;
-  s.missing = 4;
-  s.invalid = 1;
-  s.safe_actions = 2;
-  s.run_learning_steps = 700;
-  s.run_active_steps = {100, 200, 300};
-  s.late = {0, 1, 2};
+  s.learning_took_part = {1, 1, 0};
+  s.test_took_part = {1, 0, 0};
+  s.totals.steps_decided = 800;
+  s.totals.missing = 4;
+  s.totals.invalid = 1;
+  s.totals.safe_actions = 2;
+  s.totals.learning_steps = 700;
+  s.totals.active_steps = {100, 200, 300};
+  s.totals.late = {0, 1, 2};
   const std::string path = TempPath("arbiter");
   Write(path, EncodeArbiterCheckpoint(s));
   const ArbiterCheckpoint b = ReadArbiterCheckpoint(path, 3);
   EXPECT_EQ(b.next_step, 808);
   EXPECT_EQ(b.learning_average, s.learning_average);
   EXPECT_EQ(b.test_average, s.test_average);
-  EXPECT_EQ(b.run_active_steps, s.run_active_steps);
-  EXPECT_EQ(b.late, s.late);
-  EXPECT_EQ(b.steps_decided, 800);
+  EXPECT_EQ(b.learning_took_part, s.learning_took_part);
+  EXPECT_EQ(b.test_took_part, s.test_took_part);
+  EXPECT_EQ(b.totals.active_steps, s.totals.active_steps);
+  EXPECT_EQ(b.totals.late, s.totals.late);
+  EXPECT_EQ(b.totals.steps_decided, 800);
+  EXPECT_EQ(b.totals.learning_steps, 700);
   // Another ensemble size is refused.
   EXPECT_THROW(ReadArbiterCheckpoint(path, 4), std::runtime_error);
 }
