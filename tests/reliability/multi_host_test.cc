@@ -89,13 +89,13 @@ TEST(MultiHostTest, SixteenLearnersOnThreeHostsEqualTheSingleHostRun) {
 TEST(MultiHostTest, AMemberJoinsARunningRunFromAnotherHost) {
   const std::string dir = FreshDir("multihost_join");
   const std::string key = MakeKey(dir);
-  TestHosts hosts(2, 15);
+  TestHosts hosts(2, 18);
   ASSERT_TRUE(hosts.ok());
-  const std::string url = std::string(kGroup) + "7815?ttl=1";
+  const std::string url = std::string(kGroup) + "7818?ttl=1";
   const std::string run = dir + "/run";
   // Members 0-2 here; the run does not wait for member 3.
   Background sim(
-      hosts.In(1, LaunchLocal() + SmallRun(4, 12000, 7815, 815) +
+      hosts.In(1, LaunchLocal() + SmallRun(4, 12000, 7818, 818) +
                       " --run.start_timeout_s 2 --ttl 1 --key-file " + key +
                       " --members 0-2 --run.out " + run),
       dir + "/h1.txt");
@@ -106,7 +106,7 @@ TEST(MultiHostTest, AMemberJoinsARunningRunFromAnotherHost) {
                              "launch_scripts/run_members.sh --join "
                              "--members 3 --key-file " +
                                  key + " --lcm-url '" + url +
-                                 "' --run-id 815 --out " + dir + "/h2"),
+                                 "' --run-id 818 --out " + dir + "/h2"),
                     dir + "/h2.txt");
   // Started without member 3, which was missing until it joined: exit 4.
   EXPECT_EQ(sim.Wait(180), 4) << sim.Output();
@@ -118,7 +118,7 @@ TEST(MultiHostTest, AMemberJoinsARunningRunFromAnotherHost) {
   EXPECT_TRUE(
       Contains(ReadText(run + "/logs/arbiter.log"), "member 3 joined at step"));
   EXPECT_TRUE(
-      Contains(ReadText(dir + "/h2/logs/learner_03.log"), "joined run 815"));
+      Contains(ReadText(dir + "/h2/logs/learner_03.log"), "joined run 818"));
   // Missing before it joined, there after; its own rows from then on.
   const auto rows = ReadCsv(run + "/arbiter.csv");
   ASSERT_GT(rows.size(), 8u);

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Every LCM port a test's runs take is that test file's own.
+"""Every LCM port a test's runs take is that test's own.
 
 run_local.sh holds a run's port with a lock file shared by the whole host
-(network namespaces included), so two test files that name the same port
-collide when ctest runs them at once: one of them is refused ("port ... is
+(network namespaces included), so two tests that name the same port
+collide when ctest runs them at once (each test case of a file runs as a
+ctest test of its own, so two cases of one file collide too): one of them is refused ("port ... is
 in use by another hbf run on this host"). This check lists every port a
 test hands to run_local.sh (`--port P`, `SmallRun(n, steps, P, ...)`,
 `make_run(dir, P`, the reliability helpers) and fails when one appears in
-more than one file, or lies in the range run_local.sh picks from by itself
+more than one test, or lies in the range run_local.sh picks from by itself
 (7700-7799). (URLs named only to be refused or parsed take no lock.)
 
     check_test_ports.py REPOSITORY
@@ -40,9 +41,16 @@ def main():
             path = os.path.join(folder, name)
             with open(path, errors="replace") as f:
                 text = f.read()
-            for pattern in PATTERNS:
-                for port in pattern.findall(text):
-                    users[int(port)].add(os.path.relpath(path, root))
+            # Each test case of a file is a user of its own: two tests of
+            # one file run in parallel too (ctest runs each case alone).
+            cases = re.split(r"\n(?=TEST(?:_F)?\()", text)
+            for index, case in enumerate(cases):
+                name = re.match(r"TEST(?:_F)?\(\w+, (\w+)\)", case)
+                user = os.path.relpath(path, root) + (
+                    ":" + name.group(1) if name else "")
+                for pattern in PATTERNS:
+                    for port in pattern.findall(case):
+                        users[int(port)].add(user)
     shared = {p: sorted(f) for p, f in users.items() if len(f) > 1}
     for port, files in sorted(shared.items()):
         print("port %d is named by %s" % (port, ", ".join(files)))
@@ -53,8 +61,8 @@ def main():
         print("port %d (%s) is in run_local.sh's automatic range %d-%d"
               % (port, ", ".join(sorted(users[port])), *AUTOMATIC))
     if shared or automatic:
-        print("%d port(s) shared between test files, %d in the automatic "
-              "range: give each file its own, in 7800-7999"
+        print("%d port(s) shared between tests, %d in the automatic "
+              "range: give each test its own, in 7800-7999"
               % (len(shared), len(automatic)))
         return 1
     print("test ports: %d, none shared" % len(users))
