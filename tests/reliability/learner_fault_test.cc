@@ -24,16 +24,18 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
   // must go on well after that at its fastest: 15 s at 1000 steps/s. With
   // 6000 steps the run ended first in 4 runs of 5 on a fast machine.
   constexpr int kEpisodes = 225;
-  Background script(LaunchLocal() + SmallRun(4, 15000, 7821, 821) +
-                        " --no-restart --run.out " + run,
-                    dir + "/script.txt");
+  Background script(
+      LaunchLocal() + SmallRun(4, 15000, 7821, 821) +
+          " --no-restart --run.checkpoint_every_episodes 0 --run.out " + run,
+      dir + "/script.txt");
   const auto episodes_done = [&] {
     return static_cast<int>(ReadCsv(run + "/episodes.csv").size()) - 1;
   };
   ASSERT_TRUE(WaitFor([&] { return episodes_done() >= 2; }, 90))
       << script.Output();
 
-  // A checkpoint on request, then SIGKILL: no final checkpoint is written.
+  // A checkpoint on request, then SIGKILL: no final checkpoint is written
+  // (and, without whole-run sets, the requested one is its newest).
   const auto request =
       RunCommand(Bin("common/hbf-checkpoint") + " --lcm-url '" + url +
                  "' --run-id 821 --member 2 --tag mid");
