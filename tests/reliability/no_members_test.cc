@@ -17,8 +17,9 @@ using namespace hbf::testing;  // NOLINT(build/namespaces)
 TEST(NoMembersTest, ARunWhoseMembersAllDieFails) {
   const std::string dir = FreshDir("no_members_left");
   const std::string run = dir + "/run";
+  // --no-restart: the sim's own judgement, not run_local.sh's restarts.
   Background script(LaunchLocal() + SmallRun(3, 100000, 7886, 7886) +
-                        " --run.peer_timeout_s 2 --run.out " + run,
+                        " --no-restart --run.peer_timeout_s 2 --run.out " + run,
                     dir + "/script.txt");
   ASSERT_TRUE(
       WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 3; }, 90))
