@@ -223,7 +223,7 @@ TEST(ResumeTest, AnIncompleteOrDamagedNewestSetResumesFromThePreviousOne) {
   std::snprintf(new_name, sizeof(new_name), "set_%06d.manifest", sets[0] + 6);
   std::string manifest = ReadText(resume + old_name);
   std::snprintf(old_name, sizeof(old_name), "set_%06d", sets[0]);
-  std::snprintf(new_name + 0, sizeof(new_name), "set_%06d", sets[0] + 6);
+  std::snprintf(new_name, sizeof(new_name), "set_%06d", sets[0] + 6);
   for (size_t at; (at = manifest.find(old_name)) != std::string::npos;) {
     manifest.replace(at, std::strlen(old_name), new_name);
   }
