@@ -50,16 +50,23 @@ void MemberClaim::OnReady(int8_t role, int member, const ProcessIdentity& from,
   claimant_ = from;
 }
 
-void MemberClaim::OnHeartbeat(int member, int64_t) {
+void MemberClaim::OnHeartbeat(int member, int64_t now_us) {
   // Our own heartbeats start only once we hold the id.
   if (member != member_ || verdict_ != Verdict::kClaiming) return;
-  verdict_ = Verdict::kTaken;
-  taken_by_ = "another process";
+  if (heartbeat_heard_) return;
+  heartbeat_heard_ = true;
+  heartbeat_us_ = now_us;
 }
 
 MemberClaim::Verdict MemberClaim::Check(int64_t now_us) {
-  if (verdict_ == Verdict::kClaiming && claimed_ &&
-      now_us - start_us_ >= rules_.window_us) {
+  if (verdict_ != Verdict::kClaiming) return verdict_;
+  if (heartbeat_heard_) {
+    // Taken; wait a little for the holder's answer to say who it is.
+    if (now_us - heartbeat_us_ >= rules_.identify_us) {
+      verdict_ = Verdict::kTaken;
+      taken_by_ = "another process";
+    }
+  } else if (claimed_ && now_us - start_us_ >= rules_.window_us) {
     verdict_ = Verdict::kAlone;
   }
   return verdict_;

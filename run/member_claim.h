@@ -41,7 +41,10 @@ struct ProcessIdentity {
 ///   its id from another process, a heartbeat on its id's channel (its own
 ///   start only after the claim), or the claim of another process whose
 ///   (host, pid) is smaller (of two claiming at once, the smaller keeps
-///   it). The learner then refuses to run.
+///   it). The learner then refuses to run. A heartbeat does not say who
+///   sent it, and it often comes before the holder's answer to the first
+///   claim: after one, the verdict waits up to `identify_us` for a ready
+///   message that names the holder.
 /// * Otherwise it holds the id. A holder answers every claim of another
 ///   process for its id with its own ready message (at most once per
 ///   `repeat_us`), so that the claimant learns who holds it.
@@ -53,6 +56,7 @@ class MemberClaim {
   struct Rules {
     int64_t window_us = 1'000'000;
     int64_t repeat_us = 250'000;
+    int64_t identify_us = 500'000;
   };
   enum class Verdict { kClaiming, kAlone, kTaken };
 
@@ -67,7 +71,8 @@ class MemberClaim {
   /// A heartbeat of this run on `member`'s status channel.
   void OnHeartbeat(int member, int64_t now_us);
   /// kAlone once the window passed without a sign of another process
-  /// (from then on it holds the id), kTaken as soon as there was one.
+  /// (from then on it holds the id); kTaken as soon as another process was
+  /// named, or `identify_us` after a heartbeat that named nobody.
   Verdict Check(int64_t now_us);
 
   /// Who holds the id (after kTaken): "pid 123 on host h1", or "another
@@ -91,6 +96,8 @@ class MemberClaim {
   int64_t start_us_;
   Verdict verdict_ = Verdict::kClaiming;
   bool claimed_ = false;
+  bool heartbeat_heard_ = false;
+  int64_t heartbeat_us_ = 0;
   int64_t last_claim_us_ = 0;
   std::string taken_by_;
   bool answer_due_ = false;

@@ -39,12 +39,27 @@ TEST(MemberClaimTest, AReadyOfAnotherProcessMeansTaken) {
 
 TEST(MemberClaimTest, AHeartbeatOnItsChannelMeansTaken) {
   // The holder runs an older hbf that does not answer claims, or its
-  // answer was lost: its heartbeats still tell.
+  // answer was lost: its heartbeats still tell, after a wait for a name.
   MemberClaim claim(1, kSelf, 0);
   claim.ClaimDue(0);
-  claim.OnHeartbeat(1, 100'000);
-  EXPECT_EQ(claim.Check(100'000), Verdict::kTaken);
+  claim.OnHeartbeat(1, 900'000);
+  EXPECT_EQ(claim.Check(1'000'000), Verdict::kClaiming);  // not held
+  claim.OnHeartbeat(1, 1'300'000);  // later ones do not move the wait
+  EXPECT_EQ(claim.Check(1'399'999), Verdict::kClaiming);
+  EXPECT_EQ(claim.Check(1'400'000), Verdict::kTaken);
   EXPECT_EQ(claim.taken_by(), "another process");
+}
+
+TEST(MemberClaimTest, AHeartbeatBeforeTheHoldersAnswerStillNamesTheHolder) {
+  // The holder's heartbeat often comes before its answer to the first
+  // claim (it failed so in one CI run): the refusal names the holder.
+  MemberClaim claim(1, kSelf, 0);
+  claim.ClaimDue(0);
+  claim.OnHeartbeat(1, 20'000);
+  EXPECT_EQ(claim.Check(20'000), Verdict::kClaiming);
+  claim.OnReady(kLearner, 1, kOther, 60'000);
+  EXPECT_EQ(claim.Check(60'000), Verdict::kTaken);
+  EXPECT_EQ(claim.taken_by(), "pid 100 on host h1");
 }
 
 TEST(MemberClaimTest, OfTwoClaimingAtOnceTheSmallerKeepsIt) {
