@@ -532,13 +532,14 @@ int ArbiterProcess::Impl::Run() {
     // HBF_RUN_END may have come before its subscription (a late joiner);
     // the sim's last announcements say the same.
     if (watcher_->run_ending()) break;
-    if (StopRequested()) {
+    if (watcher_->StopNow("arbiter")) {
       outcome = Outcome::StoppedBySignal(StopSignal());
       break;
     }
     try {
       // In real time the wait ends at the pending step's deadline to the
       // microsecond, not at the next 5 ms poll.
+      const int64_t poll_start = MonotonicMicros();
       int64_t wait_us = kPollMs * 1000;
       if (gathering_->pending() && run_.config.realtime) {
         wait_us = std::clamp<int64_t>(
@@ -550,6 +551,7 @@ int ArbiterProcess::Impl::Run() {
         bus_->HandleTimeoutUs(wait_us);
       }
       bus_->HandlePending();
+      watcher_->Polled(poll_start);
     } catch (const std::runtime_error& e) {
       // A handler's file error (arbiter.csv on a full disk) or the bus.
       outcome = Outcome::Failed(e.what());
@@ -590,6 +592,11 @@ int ArbiterProcess::Impl::Run() {
     }
   }
   if (gathering_->pending()) Decide();
+  // It followed the sim's stop to the run's end: stopped, with the run.
+  if (StopRequested() && outcome.completed()) {
+    outcome = Outcome::StoppedBySignal(StopSignal());
+    outcome.reason += ", with the run";
+  }
   state_ = arbiter_status_t::FINISHED;
   PublishStatus(true);
   try {

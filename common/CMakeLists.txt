@@ -1,7 +1,7 @@
 # common/: what every part of hbf shares, in two libraries so that the build
 # itself keeps LCM out of the algorithms (docs/architecture.md):
-#   hbf_base  files, CSV, settings, signals, thread priorities, huge pages,
-#             sequence counting, LCM URL checks, the bounded check of encoded
+#   hbf_base  files, CSV, settings, signals and the stop rules on them,
+#             thread priorities, huge pages, sequence counting, LCM URL checks, the bounded check of encoded
 #             messages (wire_check), run key files and when a run needs one
 #             (key_file, run_key_policy); header-only random numbers, clocks and
 #             checks. No LCM.
@@ -19,6 +19,7 @@ endif()
 configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/common/version.h")
 
 add_library(hbf_base STATIC
+  boundary_stop.cc
   command_line.cc
   config_key.cc
   files.cc

@@ -18,13 +18,16 @@
 #include <boost/program_options.hpp>
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/boundary_stop.h"
 #include "common/bus_params.h"
+#include "common/channels.h"
 #include "common/clock.h"
 #include "common/command_line.h"
 #include "common/lcm_bus.h"
 #include "common/process_main.h"
 #include "common/settings.h"
 #include "common/signals.h"
+#include "hbf/run_announce_t.hpp"
 
 namespace po = boost::program_options;
 
@@ -54,8 +57,22 @@ int main(int argc, char** argv) {
     hbf::LcmBus& bus = *owned_bus;
     int64_t events = 0;
     int64_t bytes = 0;
+    // A Ctrl-C reaches the logger with the rest of the group: while the sim
+    // announces that it stops at the episode's end (phase STOPPING), the
+    // logger records on until the run's end (docs/resume.md).
+    bool sim_stopping = false;
+    bool run_ended = false;
     bus.SubscribeRaw(channels, [&](const lcm::ReceiveBuffer& buffer,
                                    const std::string& channel) {
+      if (channel == hbf::kRunChannel) {
+        hbf::run_announce_t msg;
+        if (msg.decode(buffer.data, 0, buffer.data_size) > 0 &&
+            msg.phase == hbf::run_announce_t::STOPPING) {
+          sim_stopping = true;
+        }
+      } else if (channel == hbf::kRunEndChannel) {
+        run_ended = true;
+      }
       lcm::LogEvent event;
       event.eventnum = events;
       event.timestamp = hbf::WallMicros();
@@ -71,7 +88,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "[logger] recording %s into %s\n",
                  bus_params.lcm_url.c_str(), output.c_str());
     int64_t last_flush = hbf::MonotonicMicros();
-    while (!hbf::StopRequested()) {
+    const hbf::FollowSimStopRule stop_rule;
+    int64_t polled_us = 0;
+    int64_t ended_us = -1;
+    while (true) {
+      const hbf::StopSignals signals = hbf::ReadStopSignals();
+      if (stop_rule.StopNow(signals, sim_stopping, polled_us)) break;
+      if (signals.requested && run_ended) {
+        // The run's last messages (repeated run ends, final statuses).
+        if (ended_us < 0) ended_us = hbf::MonotonicMicros();
+        if (hbf::MonotonicMicros() - ended_us > 500'000) break;
+      }
+      polled_us = hbf::MonotonicMicros();
       bus.HandleTimeout(100);
       if (hbf::MonotonicMicros() - last_flush > 200'000) {
         std::fflush(log.getFilePtr());

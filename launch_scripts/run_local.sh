@@ -219,8 +219,8 @@ stop_all() {
   [ -n "$plant_group" ] && kill -KILL -- "-$plant_group" 2>/dev/null
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
 }
-stopped=0
-trap 'stopped=1' INT TERM
+stopped=0  # stop signals this script got (Ctrl-C, SIGTERM)
+trap 'stopped=$((stopped + 1))' INT TERM
 
 # Why process NAME ended with exit code CODE: for a signal, which; else the
 # last line of its log that says "failed: " (each process prints one, e.g.
@@ -346,10 +346,21 @@ stop_sim_after() {
 }
 role_of() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { echo "${names[$i]}"; return; }; done; }
 forget() { local i; for i in "${!pids[@]}"; do [ "${pids[$i]}" = "$1" ] && { unset 'pids[i]' 'names[i]'; pids=("${pids[@]}"); names=("${names[@]}"); return; }; done; }
+forwarded=0
 while [ -z "$sim_code" ]; do
-  if [ "$stopped" -eq 1 ]; then
-    kill -INT "$sim_pid" 2>/dev/null
-    wait "$sim_pid"; sim_code=$?
+  if [ "$stopped" -gt 0 ]; then
+    # Each new stop goes to hbf-sim (which got a terminal's Ctrl-C itself
+    # too: it takes signals within a second as one). The first lets the
+    # episode in progress end with a whole-run set, the others following
+    # it; a second one stops at once (docs/resume.md, "Stopping a run").
+    if [ "$stopped" -gt "$forwarded" ]; then
+      kill -INT "$sim_pid" 2>/dev/null
+      forwarded=$stopped
+    fi
+    wait "$sim_pid"; code=$?
+    # A wait cut short by another signal: the sim still runs.
+    [ "$code" -gt 128 ] && kill -0 "$sim_pid" 2>/dev/null && continue
+    sim_code=$code
     break
   fi
   done_pid=""
@@ -357,7 +368,12 @@ while [ -z "$sim_code" ]; do
   # says what happened itself.)
   wait -n -p done_pid "$sim_pid" "${pids[@]}" 2>/dev/null
   code=$?
-  [ -z "${done_pid:-}" ] && continue  # interrupted by a signal
+  if [ -z "${done_pid:-}" ]; then
+    # Interrupted by a signal, or (127) nothing left to wait for: then the
+    # sim is gone too.
+    [ "$code" -eq 127 ] && { wait "$sim_pid"; sim_code=$?; break; }
+    continue
+  fi
   if [ "$done_pid" = "$sim_pid" ]; then sim_code=$code; break; fi
   role=$(role_of "$done_pid"); forget "$done_pid"
   if [ "$code" -ne 0 ]; then
@@ -544,6 +560,11 @@ fi
 case "$sim_code" in
   0) [ "$others_code" -eq 0 ] && exit 0 || exit 4 ;;
   2) exit 2 ;;
-  3|130) echo "run_local.sh: run stopped; files so far are in $out" >&2; exit 3 ;;
+  3|130)
+    echo "run_local.sh: run stopped ($(cat "$out/status" 2>/dev/null)); files so far are in $out" >&2
+    if compgen -G "$out/resume/set_*.manifest" >/dev/null; then
+      echo "run_local.sh: continue it with: launch_scripts/run_local.sh --resume $out" >&2
+    fi
+    exit 3 ;;
   *) echo "run_local.sh: the run failed (hbf-sim exit code $sim_code, status: $(cat "$out/status" 2>/dev/null)); see $out/logs/" >&2; exit 1 ;;
 esac

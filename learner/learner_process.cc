@@ -814,13 +814,15 @@ int LearnerProcess::Impl::Run() {
     // HBF_RUN_END may have come before its subscription (a late joiner);
     // the sim's last announcements say the same.
     if (watcher_->run_ending()) break;
-    if (StopRequested()) {
+    if (watcher_->StopNow("learner " + std::to_string(options_.member))) {
       outcome = Outcome::StoppedBySignal(StopSignal());
       break;
     }
     try {
+      const int64_t poll_start = MonotonicMicros();
       bus_->HandleTimeout(kIdleWaitMs);
       bus_->HandlePending();
+      watcher_->Polled(poll_start);
     } catch (const std::runtime_error& e) {
       // A handler's file error (learner_NN.csv on a full disk) or the bus.
       outcome = Outcome::Failed(e.what());
@@ -880,6 +882,11 @@ int LearnerProcess::Impl::Run() {
           (rejoin_s > 0 ? " (gave up waiting for it to come back)" : ""));
       break;
     }
+  }
+  // It followed the sim's stop to the run's end: stopped, with the run.
+  if (StopRequested() && outcome.completed()) {
+    outcome = Outcome::StoppedBySignal(StopSignal());
+    outcome.reason += ", with the run";
   }
   state_ = learner_status_t::FINISHED;
   if (trainer_) trainer_->Stop();  // after the update in progress

@@ -30,6 +30,8 @@ RunWatcher::RunWatcher(LcmBus* bus, int64_t run_id)
           announce_ = msg;
         }
         if (ending) run_ending_ = true;
+        // Sticky: the run ends after this episode.
+        if (msg.phase == run_announce_t::STOPPING) sim_stopping_ = true;
         Heard();
       },
       /*filter_run=*/false);
@@ -47,6 +49,20 @@ RunWatcher::RunWatcher(LcmBus* bus, int64_t run_id)
 }
 
 void RunWatcher::Heard() { last_heard_us_ = MonotonicMicros(); }
+
+bool RunWatcher::StopNow(const std::string& who) {
+  const StopSignals signals = ReadStopSignals();
+  if (stop_rule_.StopNow(signals, sim_stopping_, polled_us_)) return true;
+  if (signals.requested && sim_stopping_ && !said_following_) {
+    said_following_ = true;
+    std::fprintf(stderr,
+                 "[%s] stop (signal %d): the sim ends the run at the end of "
+                 "this episode, after a whole-run set; going on until then "
+                 "(stop again to stop at once)\n",
+                 who.c_str(), StopSignal());
+  }
+  return false;
+}
 
 bool RunWatcher::WaitForRun(double timeout_s, const std::string& who) {
   std::fprintf(stderr, "[%s] waiting for a run on %s\n", who.c_str(),

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "common/boundary_stop.h"
 #include "common/lcm_bus.h"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
@@ -31,6 +32,19 @@ class RunWatcher {
   /// process that subscribed to HBF_RUN_END too late to hear it.
   bool run_ending() const { return run_ending_; }
 
+  /// Whether the sim has announced that it stops the run at the end of the
+  /// episode in progress, after a whole-run set (phase STOPPING, on a stop
+  /// signal; docs/resume.md): a Ctrl-C this process got too is followed.
+  bool sim_stopping() const { return sim_stopping_; }
+
+  /// A stop signal's verdict for a learner or the arbiter
+  /// (FollowSimStopRule): true when this process must stop now, false
+  /// while none came or while it follows the sim's stop to the run's end
+  /// (said once, prefixed by `who`). Polled() after each wait for messages.
+  bool StopNow(const std::string& who);
+  /// When this process's latest wait for messages began.
+  void Polled(int64_t started_us) { polled_us_ = started_us; }
+
   /// The first announcement of the joined run (call after WaitForRun).
   const run_announce_t& announce() const { return *announce_; }
 
@@ -49,6 +63,10 @@ class RunWatcher {
   std::string ended_before_start_;   // the run's end reason, if so
   bool ending_before_join_ = false;  // the run given by id: ending when found
   bool run_ending_ = false;
+  bool sim_stopping_ = false;
+  FollowSimStopRule stop_rule_;
+  int64_t polled_us_ = 0;
+  bool said_following_ = false;
   int64_t last_heard_us_ = 0;
 };
 

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/boundary_stop.h"
 #include "common/bus_params.h"
 #include "common/channels.h"
 #include "common/clock.h"
@@ -94,6 +95,17 @@ class SimProcess::Impl : public EpisodeDriver {
   void RestoreFromSet();
   // Writes a whole-run checkpoint set after `episode` when one is due.
   void MaybeCheckpoint(int64_t episode, bool test);
+  // Takes the set that follows `episode`; "" when it was committed, else
+  // why not.
+  std::string TakeSet(int64_t episode);
+  // A stop signal (docs/resume.md, "Stopping a run"): true when the run
+  // must stop now; false while none came or the run stops at the end of
+  // the episode in progress with a set (the first Ctrl-C of a running run
+  // with sets).
+  bool StopNow();
+  // At the boundary before `next_episode` after a deferred stop: the set
+  // for it, unless it was just taken; the stop's words for the status.
+  void StopAtBoundary(int64_t next_episode);
   void Subscribe();
   void WaitForPeers();
 
@@ -155,7 +167,10 @@ class SimProcess::Impl : public EpisodeDriver {
   int64_t first_episode_ = 0;       // a resumed run's: its set
   int64_t resumes_ = 0;             // times this run was resumed, this one too
   std::string checkpoint_failure_;  // the first set that was not written
-  std::vector<int8_t> live_;        // per member, the arbiter's latest status
+  int64_t last_set_taken_ = -1;     // the set last asked for (committed or not)
+  SimStopRule stop_rule_;
+  std::string stop_detail_;   // what a deferred stop left, for the status
+  std::vector<int8_t> live_;  // per member, the arbiter's latest status
   std::unique_ptr<Environment> env_;
   ExternalPlant* external_ = nullptr;  // env_, when it is a plant process
   std::unique_ptr<LcmBus> bus_;
@@ -229,7 +244,7 @@ bool SimProcess::Impl::ServePlantWait(int64_t timeout_us) {
   }
   bus_->HandleTimeoutUs(std::min(timeout_us, WaitSliceUs()));
   CheckStall();
-  return !StopRequested();
+  return !StopNow();
 }
 
 bool SimProcess::Impl::JoinPlant() {
@@ -384,6 +399,59 @@ void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
   if (!checkpointer_ || !checkpointer_->Due(test, tally_.learning_episodes)) {
     return;
   }
+  const std::string failure = TakeSet(episode);
+  if (!failure.empty() && checkpoint_failure_.empty()) {
+    checkpoint_failure_ = failure;
+  }
+}
+
+bool SimProcess::Impl::StopNow() {
+  const bool now = stop_rule_.StopNow(
+      ReadStopSignals(),
+      phase_ == run_announce_t::RUNNING && checkpointer_ && failure_.empty());
+  if (stop_rule_.TakeNewlyDeferred()) {
+    std::fprintf(stderr,
+                 "[sim] stop (signal %d): the run stops at the end of episode "
+                 "%lld (step %lld now) with a whole-run set, to resume from "
+                 "it; stop again to stop at once (from the previous set)\n",
+                 StopSignal(), static_cast<long long>(episode_),
+                 static_cast<long long>(step_));
+    MaybeAnnounce(/*force=*/true);  // phase STOPPING: the others follow
+  }
+  return now;
+}
+
+void SimProcess::Impl::StopAtBoundary(int64_t next_episode) {
+  if (next_episode == first_episode_ || last_set_taken_ == next_episode) {
+    // Nothing ran since the run started or resumed, or the set of this
+    // boundary was just taken.
+    if (last_set_taken_ == next_episode && checkpoint_failure_.empty()) {
+      stop_detail_ = "at the end of episode " +
+                     std::to_string(next_episode - 1) + ", set " +
+                     std::to_string(next_episode) + " written";
+    } else if (resume_ && next_episode == first_episode_) {
+      stop_detail_ = "before an episode ran; set " +
+                     std::to_string(resume_->manifest.set) +
+                     " still holds the run";
+    } else {
+      stop_detail_ = "before its first episode";
+    }
+    return;
+  }
+  const std::string failure = TakeSet(next_episode - 1);
+  if (failure.empty()) {
+    stop_detail_ = "at the end of episode " + std::to_string(next_episode - 1) +
+                   ", set " + std::to_string(next_episode) + " written";
+  } else {
+    stop_detail_ = "at the end of episode " + std::to_string(next_episode - 1) +
+                   ", but its set could not be written (" + failure +
+                   "); the previous set holds the run";
+    if (checkpoint_failure_.empty()) checkpoint_failure_ = failure;
+  }
+}
+
+std::string SimProcess::Impl::TakeSet(int64_t episode) {
+  last_set_taken_ = episode + 1;
   SimCheckpoint state;
   state.run_id = static_cast<int64_t>(config_.run_id);
   state.set = episode + 1;
@@ -406,17 +474,15 @@ void SimProcess::Impl::MaybeCheckpoint(int64_t episode, bool test) {
         CheckStall();
         MaybeAnnounce();
         bus_->HandleTimeout(kPollMs);
-        return !StopRequested();
+        return !StopNow();
       },
       [this](int m) {
         return live_.empty() || live_[static_cast<size_t>(m)] != 0;
       });
-  if (!failure.empty() && checkpoint_failure_.empty()) {
-    checkpoint_failure_ = failure;
-  }
   // Real time: the plant's clock waited for the set between two episodes
   // (no tick was due); it goes on a period from now.
   if (ticks_) ticks_->Restart(MonotonicMicros() + WallPeriodUs(config_));
+  return failure;
 }
 
 void SimProcess::Impl::WriteStatus(const std::string& status) {
@@ -503,7 +569,7 @@ void SimProcess::Impl::Poll(int timeout_ms) {
       break;
     }
     if (exchange_->arrived()) break;
-  } while (MonotonicMicros() < until && !StopRequested());
+  } while (MonotonicMicros() < until && !StopNow());
   // Stopped inside the wait (SIGSTOP): the gap must be known before the
   // caller judges the arbiter's silence.
   CheckStall();
@@ -518,7 +584,11 @@ void SimProcess::Impl::MaybeAnnounce(bool force) {
   msg.utime = WallMicros();
   msg.run_id = config_.run_id;
   msg.seq = announce_seq_++;
-  msg.phase = phase_;
+  // STOPPING tells the others that the Ctrl-C they got too ends the run at
+  // the episode's end, after a set.
+  msg.phase = phase_ == run_announce_t::RUNNING && stop_rule_.at_boundary()
+                  ? run_announce_t::STOPPING
+                  : phase_;
   // A plant process is named by its own name: external:NAME.
   msg.env =
       external_ ? std::string(kExternalEnv) + ":" + spec.name : config_.env;
@@ -603,7 +673,7 @@ void SimProcess::Impl::WaitForPeers() {
 
 bool SimProcess::Impl::WaitForAction(Eigen::VectorXd* action) {
   while (true) {
-    if (StopRequested()) return false;
+    if (StopNow()) return false;
     Poll(kPollMs);
     const int64_t now = MonotonicMicros();
     const StepExchange::Wait wait = exchange_->Poll(now);
@@ -771,7 +841,7 @@ bool SimProcess::Impl::NoMemberLeft(int64_t now_us) {
 }
 
 bool SimProcess::Impl::ServeUntil(int64_t until_us, bool until_action) {
-  while (!StopRequested()) {
+  while (!StopNow()) {
     CheckStall();
     int64_t now = MonotonicMicros();
     if (until_action && exchange_->arrived()) return true;
@@ -1146,7 +1216,9 @@ int SimProcess::Impl::Run() {
     for (int64_t episode = first_episode_;
          schedule_.StartsEpisode(episode, tally_.learning_steps); ++episode) {
       const bool test = schedule_.IsTestEpisode(episode);
-      if (StopRequested() || !RunOneEpisode(episode, test)) {
+      if (!StopNow() && stop_rule_.at_boundary()) StopAtBoundary(episode);
+      if (StopNow() || stop_rule_.at_boundary() ||
+          !RunOneEpisode(episode, test)) {
         completed = false;
         break;
       }
@@ -1156,14 +1228,33 @@ int SimProcess::Impl::Run() {
     // A file that cannot be written (e.g. a full disk), the bus, or a lost
     // plant: the run fails, ends for the others, and says why (a stop
     // interrupting the wait for a plant is a stop).
-    if (!StopRequested()) failure_ = e.what();
+    const bool stopped_now =
+        StopRequested() && (!stop_rule_.at_boundary() || StopRepeated());
+    if (!stopped_now) failure_ = e.what();
     completed = false;
+  }
+  if (!completed && stop_rule_.at_boundary() && stop_detail_.empty()) {
+    const bool peer_lost = failure_.rfind("arbiter lost", 0) == 0 ||
+                           failure_.rfind("no member left", 0) == 0;
+    if (failure_.empty()) {
+      stop_detail_ = "at once, on a second signal, in episode " +
+                     std::to_string(episode_) +
+                     " (the previous set holds the run)";
+    } else if (peer_lost) {
+      // The same stop most likely reached them alone first: the run was
+      // asked to stop, and it did, short of the episode's end.
+      stop_detail_ = "in episode " + std::to_string(episode_) +
+                     ", before its end: " + failure_ +
+                     " (the previous set holds the run)";
+      failure_.clear();
+    }
   }
   if (config_.progress && ::isatty(STDERR_FILENO)) std::fputs("\n", stderr);
 
+  Outcome stopped = Outcome::StoppedBySignal(StopSignal());
+  if (!stop_detail_.empty()) stopped.reason += ", " + stop_detail_;
   const Outcome outcome =
-      !completed ? !failure_.empty() ? Outcome::Failed(failure_)
-                                     : Outcome::StoppedBySignal(StopSignal())
+      !completed ? !failure_.empty() ? Outcome::Failed(failure_) : stopped
                  : CompletedOutcome();
   if (!outcome.completed() || outcome.incidents()) {
     std::fprintf(stderr, "[sim] %s\n", outcome.reason.c_str());

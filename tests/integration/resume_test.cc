@@ -163,15 +163,42 @@ TEST(ResumeTest, KilledAtARandomMomentThenStoppedResumesBitIdentical) {
       << "the run ended before it was killed; nothing was tested";
 
   // 2. Resumed, then stopped with Ctrl-C (SIGINT to the whole group) once
-  //    it wrote a set of its own.
+  //    it wrote a set of its own: the episode in progress ends, the group
+  //    writes a set at its boundary and the run stops there.
   const int before = NewestManifest(run);
   ASSERT_GE(before, 1);
   pid = StartGroup("--resume " + run, dir + "/part2.txt");
   ASSERT_TRUE(WaitForSet(run, before + 1)) << ReadText(dir + "/part2.txt");
   ASSERT_EQ(kill(-pid, SIGINT), 0);
   EXPECT_EQ(WaitExit(pid), 3) << ReadText(dir + "/part2.txt");
-  EXPECT_EQ(ReadText(run + "/status").rfind("stopped: ", 0), 0u)
-      << ReadText(run + "/status");
+  const std::string status = ReadText(run + "/status");
+  EXPECT_EQ(
+      status.rfind("stopped: stopped by signal 2, at the end of episode ", 0),
+      0u)
+      << status;
+  int episode = -1, set = -1;
+  ASSERT_EQ(std::sscanf(status.c_str(),
+                        "stopped: stopped by signal 2, at the end of episode "
+                        "%d, set %d written",
+                        &episode, &set),
+            2)
+      << status;
+  EXPECT_EQ(set, episode + 1);
+  EXPECT_EQ(NewestManifest(run), set);
+  // Nothing of the run after the set: its files end at the boundary.
+  EXPECT_EQ(ReadCsv(run + "/episodes.csv").size(), static_cast<size_t>(set) + 1)
+      << "episodes.csv rows";
+  const std::string sim_log = ReadText(run + "/logs/sim.log");
+  EXPECT_NE(sim_log.find("the run stops at the end of episode"),
+            std::string::npos)
+      << sim_log;
+  for (int m = 0; m < 4; ++m) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/logs/learner_%02d.log", m);
+    const std::string log = ReadText(run + name);
+    EXPECT_NE(log.find("stopped by signal 2, with the run"), std::string::npos)
+        << log;
+  }
 
   // 3. Resumed to its end.
   const auto last = RunCommand("launch_scripts/run_local.sh --resume " + run);
