@@ -800,6 +800,13 @@ int LearnerProcess::Impl::Run() {
   }
   state_ = learner_status_t::READY;
   StartHeartbeat();
+  // Once at once: a learner that joins a running run (a restart, a join)
+  // gets its first step before the ready timer's first round, and its
+  // ready message is how hbf-top and the arbiter learn which process holds
+  // the member.
+  bus_->Publish(
+      kReadyChannel,
+      MakeReady(run_.announce.run_id, ready_t::ROLE_LEARNER, options_.member));
   watcher_->Heard();
   idle_since_us_ = MonotonicMicros();
   const double rejoin_s = options_.rejoin_timeout_s >= 0

@@ -71,9 +71,11 @@ void MonitorState::OnAnnounce(const run_announce_t& msg, int64_t now_us) {
   }
   if (!Ours(msg.run_id, now_us)) return;
   if (view_.phase == MonitorView::Phase::kStarting &&
-      msg.phase == run_announce_t::RUNNING) {
+      (msg.phase == run_announce_t::RUNNING ||
+       msg.phase == run_announce_t::STOPPING)) {
     view_.phase = MonitorView::Phase::kRunning;
   }
+  if (msg.phase == run_announce_t::STOPPING) view_.stopping = true;
   NoteLearningSteps(msg.steps_done, now_us);
 }
 
@@ -145,6 +147,16 @@ void MonitorState::OnProposal(const proposal_t& msg, int64_t now_us) {
   row.latency_us = row.latency_us ? *row.latency_us + kLatencySmoothing *
                                                           (us - *row.latency_us)
                                   : us;
+}
+
+void MonitorState::OnReady(const ready_t& msg, int64_t now_us) {
+  // Claims (role 3) and the arbiter's ready message name no member's
+  // process: a refused duplicate claims but never says ready.
+  if (msg.role != ready_t::ROLE_LEARNER || !Ours(msg.run_id, now_us)) return;
+  Member* member = MemberOf(msg.member, msg.run_id);
+  if (member == nullptr) return;
+  member->processes.insert({msg.host, msg.pid});
+  member->row.processes = static_cast<int>(member->processes.size());
 }
 
 void MonitorState::OnLearnerStatus(const learner_status_t& msg,

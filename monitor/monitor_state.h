@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "hbf/final_action_t.hpp"
 #include "hbf/learner_status_t.hpp"
 #include "hbf/proposal_t.hpp"
+#include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
 #include "hbf/run_end_t.hpp"
 
@@ -36,6 +38,10 @@ struct MemberRow {
   int64_t late = 0;       // proposals after their step was decided
                           // (arbiter_status_t.late, run total)
   bool diverged = false;  // non-finite values and its training stopped
+  // Learner processes seen holding this member (ready_t host and pid):
+  // each one after the first is a restart (run_local.sh, run_members.sh)
+  // or a learner started again by hand.
+  int processes = 0;
 };
 
 /// What hbf-top shows of the run it follows.
@@ -55,6 +61,9 @@ struct MonitorView {
   int episodes = 0;                   // episodes finished
   std::optional<double> last_test_return;
   std::string end_text;  // "completed", "stopped: ...", "failed: ..."
+  // The sim stops the run at the end of the episode in progress, after a
+  // whole-run set (run_announce_t phase STOPPING).
+  bool stopping = false;
   bool arbiter_heard = false;
   bool arbiter_alive = false;
   int64_t arbiter_decided = 0, arbiter_missing = 0, arbiter_invalid = 0,
@@ -86,6 +95,7 @@ class MonitorState {
   void OnAnnounce(const run_announce_t& msg, int64_t now_us);
   void OnAction(const final_action_t& msg, int64_t now_us);
   void OnProposal(const proposal_t& msg, int64_t now_us);
+  void OnReady(const ready_t& msg, int64_t now_us);
   void OnLearnerStatus(const learner_status_t& msg, int64_t now_us);
   void OnArbiterStatus(const arbiter_status_t& msg, int64_t now_us);
   void OnEpisode(const episode_result_t& msg, int64_t now_us);
@@ -103,6 +113,7 @@ class MonitorState {
     int64_t last_heard_us = 0;
     int64_t active_learning = 0;
     int64_t last_updates = -1, last_transitions = -1;
+    std::set<std::pair<std::string, int32_t>> processes;  // (host, pid)
   };
   // True when `run_id` is the followed run (counts it as ignored if not).
   bool Ours(int64_t run_id, int64_t now_us);

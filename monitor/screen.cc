@@ -55,7 +55,9 @@ std::string RunLine(const MonitorView& v) {
       line = "starting (members joining)";
       break;
     case MonitorView::Phase::kRunning:
-      line = "running";
+      line = v.stopping ? "STOPPING at the episode's end (a whole-run set, "
+                          "then the run ends)"
+                        : "running";
       break;
     case MonitorView::Phase::kEnded:
       line = "RUN ENDED: " + v.end_text;
@@ -116,9 +118,14 @@ std::vector<std::string> DrawScreen(const MonitorView& v,
     }
     lines.push_back(arbiter);
     lines.push_back("");
-    lines.push_back(
-        "member alive state      lat_us      score  share act upd/step  "
-        "replay missing invalid nonfin   late");
+    // The header's words end where their columns do.
+    std::string header = Pad("member", 6) + Pad("alive", 6) + " state";
+    header += std::string(21 - header.size(), ' ');
+    header += Pad("lat_us", 7) + Pad("score", 11) + Pad("share", 7) +
+              Pad("act", 4) + Pad("upd/step", 9) + Pad("replay", 8) +
+              Pad("missing", 8) + Pad("invalid", 8) + Pad("nonfin", 7) +
+              Pad("late", 7) + Pad("restarts", 9);
+    lines.push_back(header);
     for (const MemberRow& r : v.members) {
       std::string line = Pad(std::to_string(r.member), 6);
       line += Pad(r.alive ? "yes" : "NO", 6) + " ";
@@ -136,6 +143,7 @@ std::vector<std::string> DrawScreen(const MonitorView& v,
       line += Pad(std::to_string(r.invalid), 8);
       line += Pad(std::to_string(r.nonfinite), 7);
       line += Pad(std::to_string(r.late), 7);
+      line += Pad(r.processes > 1 ? std::to_string(r.processes - 1) : "-", 9);
       if (r.diverged) line += " DIVERGED";
       if (r.heard && !r.waited && v.phase == MonitorView::Phase::kRunning) {
         line += " (not waited for)";

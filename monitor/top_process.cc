@@ -36,6 +36,7 @@ int RunTop(const TopOptions& options) {
   Feed(&bus, kRunChannel, &state, &MonitorState::OnAnnounce);
   Feed(&bus, kActionChannel, &state, &MonitorState::OnAction);
   Feed(&bus, kProposalChannelPattern, &state, &MonitorState::OnProposal);
+  Feed(&bus, kReadyChannel, &state, &MonitorState::OnReady);
   Feed(&bus, kLearnerStatusChannelPattern, &state,
        &MonitorState::OnLearnerStatus);
   Feed(&bus, kArbiterStatusChannel, &state, &MonitorState::OnArbiterStatus);

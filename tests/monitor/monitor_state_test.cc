@@ -13,6 +13,8 @@ namespace hbf {
 namespace {
 
 constexpr int64_t kSecond = 1000000;
+// ready_t.role of a learner's claim (run/member_claim.h).
+constexpr int8_t kClaimRole = 3;
 
 // The announcement hbf-sim would make for run `run_id` of `members`
 // members and a budget of `steps` learning steps.
@@ -225,6 +227,50 @@ TEST(MonitorStateTest, BadMessagesAreCountedNotFollowed) {
   EXPECT_EQ(v.last_step, -1);
   EXPECT_EQ(v.ignored, 3);  // the announcement, the action, the status
   EXPECT_NE(v.problem.find("member 5"), std::string::npos);
+}
+
+ready_t Ready(int64_t run_id, int8_t role, int member, int32_t pid,
+              const std::string& host = "h1") {
+  ready_t r{};
+  r.run_id = run_id;
+  r.role = role;
+  r.member = member;
+  r.pid = pid;
+  r.host = host;
+  return r;
+}
+
+TEST(MonitorStateTest, CountsEachNewProcessOfAMemberAsARestart) {
+  MonitorState state;
+  state.OnAnnounce(Announce(7, 3, 1000), 0);
+  state.OnReady(Ready(7, ready_t::ROLE_LEARNER, 1, 100), 1);
+  state.OnReady(Ready(7, ready_t::ROLE_LEARNER, 1, 100), 2);  // repeated
+  EXPECT_EQ(Row(state.View(3), 1).processes, 1);
+  // Restarted by run_local.sh: a new pid for member 1.
+  state.OnReady(Ready(7, ready_t::ROLE_LEARNER, 1, 200), 4);
+  // The same pid on another host is another process.
+  state.OnReady(Ready(7, ready_t::ROLE_LEARNER, 1, 200, "h2"), 5);
+  // A refused duplicate only claims; the arbiter and other runs do not
+  // count.
+  state.OnReady(Ready(7, kClaimRole, 1, 300), 6);
+  state.OnReady(Ready(7, ready_t::ROLE_ARBITER, -1, 400), 7);
+  state.OnReady(Ready(8, ready_t::ROLE_LEARNER, 1, 500), 8);
+  const MonitorView v = state.View(9);
+  EXPECT_EQ(Row(v, 1).processes, 3);
+  EXPECT_EQ(Row(v, 0).processes, 0);
+  // A ready of a member outside the run is ignored and named.
+  state.OnReady(Ready(7, ready_t::ROLE_LEARNER, 5, 600), 10);
+  EXPECT_NE(state.View(11).problem.find("member 5"), std::string::npos);
+}
+
+TEST(MonitorStateTest, SaysWhenTheSimStopsTheRunAtTheEpisodesEnd) {
+  MonitorState state;
+  state.OnAnnounce(Announce(7, 2, 1000), 0);
+  EXPECT_FALSE(state.View(1).stopping);
+  state.OnAnnounce(Announce(7, 2, 1000, run_announce_t::STOPPING), 2);
+  const MonitorView v = state.View(3);
+  EXPECT_EQ(v.phase, MonitorView::Phase::kRunning);
+  EXPECT_TRUE(v.stopping);
 }
 
 }  // namespace

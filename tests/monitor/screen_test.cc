@@ -48,6 +48,7 @@ TEST(ScreenTest, ShowsTheRunAndOneLinePerMemberInTheViewsOrder) {
   b.heard = true;
   b.state = 2;
   b.missing = 17;
+  b.processes = 3;  // restarted twice
   v.members = {a, b};
   ScreenContext context;
   context.width = 200;
@@ -70,6 +71,23 @@ TEST(ScreenTest, ShowsTheRunAndOneLinePerMemberInTheViewsOrder) {
   EXPECT_NE(lines[first].find("812"), std::string::npos) << lines[first];
   EXPECT_NE(lines[second].find("NO LOST"), std::string::npos) << lines[second];
   EXPECT_NE(lines[second].find(" 17 "), std::string::npos) << lines[second];
+  // Restarts: member 0 was restarted twice, member 1 never.
+  EXPECT_TRUE(Has(lines, "late restarts"));
+  EXPECT_NE(lines[second].find("      0        2"), std::string::npos)
+      << lines[second];
+  EXPECT_NE(lines[first].find("      0        -"), std::string::npos)
+      << lines[first];
+}
+
+TEST(ScreenTest, SaysWhenTheRunStopsAtTheEpisodesEnd) {
+  MonitorView v;
+  v.phase = MonitorView::Phase::kRunning;
+  v.stopping = true;
+  ScreenContext context;
+  context.width = 200;
+  EXPECT_TRUE(Has(DrawScreen(v, context),
+                  "STOPPING at the episode's end (a whole-run set, then the "
+                  "run ends)"));
 }
 
 TEST(ScreenTest, SaysWhenTheRunEndedAndCutsLinesToTheWidth) {

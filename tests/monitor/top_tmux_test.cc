@@ -160,8 +160,8 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
   EXPECT_GT(missing[1], 0);
   for (const auto& [member, row] : rows) {
     // member alive state lat_us score share [*] upd/step replay missing
-    // invalid nonfin late: the share is the cell with '%', missing the
-    // fourth cell from the end (the active mark '*' may be absent).
+    // invalid nonfin late restarts: the share is the cell with '%', missing
+    // the fifth cell from the end (the active mark '*' may be absent).
     ASSERT_GE(row.size(), 12u) << screen;
     std::string share;
     for (const std::string& cell : row) {
@@ -175,12 +175,14 @@ TEST(TopTmuxTest, WaitsFollowsARunSurvivesAKilledMemberAndQuits) {
     EXPECT_NEAR(std::stod(share), expected, 0.051)
         << "member " << member << "\n"
         << screen;
-    EXPECT_EQ(std::stod(row[row.size() - 4]), missing[member])
+    EXPECT_EQ(std::stod(row[row.size() - 5]), missing[member])
         << "member " << member << "\n"
         << screen;
-    EXPECT_EQ(std::stod(row.back()), late[member])
+    EXPECT_EQ(std::stod(row[row.size() - 2]), late[member])
         << "member " << member << "\n"
         << screen;
+    // --no-restart: the killed member stays dead, none is restarted.
+    EXPECT_EQ(row.back(), "-") << "member " << member << "\n" << screen;
   }
 
   // q quits, exit 0.

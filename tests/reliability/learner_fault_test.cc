@@ -108,6 +108,11 @@ TEST(LearnerFaultTest, KilledLearnerIsMissingThenResumesAndCountsAgain) {
 TEST(LearnerFaultTest, AKilledLearnerIsRestartedFromTheNewestSetTwice) {
   const std::string dir = FreshDir("learnerrestart");
   const std::string run = dir + "/run";
+  // hbf-top follows the run on a pipe: it shows the restarts too.
+  Background top(Bin("monitor/hbf-top") +
+                     " --lcm-url 'udpm://239.255.76.67:7822?ttl=0' "
+                     "--run-id 822 --interval 0.5",
+                 dir + "/top.txt");
   Background script(LaunchLocal() + SmallRun(4, 20000, 7822, 822) +
                         " --run.checkpoint_every_episodes 2 --run.out " + run,
                     dir + "/script.txt");
@@ -180,6 +185,26 @@ TEST(LearnerFaultTest, AKilledLearnerIsRestartedFromTheNewestSetTwice) {
   const auto episodes = Column(ReadCsv(run + "/learner_02.csv"), "episode");
   ASSERT_FALSE(episodes.empty());
   EXPECT_EQ(episodes.back(), episodes_done() - 1);
+  // hbf-top's last frame: member 2 restarted twice, the others never.
+  kill(-top.pid(), SIGINT);
+  EXPECT_EQ(top.Wait(10), 0) << top.Output();
+  const std::string frames = top.Output();
+  const size_t header = frames.rfind("late restarts");
+  ASSERT_NE(header, std::string::npos) << frames;
+  const size_t header_start = frames.rfind('\n', header) + 1;
+  const size_t column_end = header + std::string("late restarts").size() -
+                            header_start;  // the column's last character
+  for (int m = 0; m < 4; ++m) {
+    const std::string start = "\n     " + std::to_string(m) + " ";
+    const size_t at = frames.find(start, header);
+    ASSERT_NE(at, std::string::npos) << frames.substr(header);
+    const std::string line =
+        frames.substr(at + 1, frames.find('\n', at + 1) - at - 1);
+    ASSERT_GE(line.size(), column_end) << line;
+    EXPECT_EQ(line.substr(column_end - 9, 9),
+              m == 2 ? "        2" : "        -")
+        << line;
+  }
 }
 
 }  // namespace
