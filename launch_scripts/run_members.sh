@@ -23,6 +23,11 @@
 #                    starts its score at the lowest of the members before it
 #   --rejoin-timeout S  seconds a member that lost the sim waits for it to
 #                    come back (default: the run's learner.rejoin_timeout_s)
+#   --max-restarts N restart a learner that dies (an exit but 0, 2 or 3, or
+#                    a signal) from its newest checkpoint, at most N times
+#                    each, after 1, 2, 4, ... s (default 3; docs/resume.md,
+#                    "Self-healing members")
+#   --no-restart     never restart a learner (--max-restarts 0)
 #   --build-dir DIR  where hbf was built (default: ./build)
 # Exit codes: 0 every member exited cleanly; 1 some member failed;
 # 2 bad arguments; 3 stopped (Ctrl-C / SIGTERM).
@@ -31,6 +36,7 @@ set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="${HBF_BUILD_DIR:-$root/build}"
 members=""; url=""; run_id=0; out=""; resume=(); rejoin=(); auth=()
+max_restarts=3
 die() { echo "run_members.sh: $*" >&2; exit 2; }
 usage() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 while [ $# -gt 0 ]; do
@@ -43,6 +49,8 @@ while [ $# -gt 0 ]; do
     --out) [ $# -ge 2 ] || die "--out needs a value"; out=$2; shift ;;
     --resume|--join) resume=(--resume) ;;
     --rejoin-timeout) [ $# -ge 2 ] || die "--rejoin-timeout needs a value"; rejoin=(--rejoin-timeout "$2"); shift ;;
+    --max-restarts) [ $# -ge 2 ] || die "--max-restarts needs a value"; max_restarts=$2; shift ;;
+    --no-restart) max_restarts=0 ;;
     --build-dir) [ $# -ge 2 ] || die "--build-dir needs a value"; build_dir=$2; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (try --help)" ;;
@@ -55,6 +63,7 @@ done
 first=${BASH_REMATCH[1]}; last=${BASH_REMATCH[2]:-$first}
 [ "$first" -le "$last" ] && [ "$last" -lt 64 ] || die "--members $members: ids are 0..63, A <= B"
 [[ "$run_id" =~ ^[0-9]+$ ]] || die "--run-id must be a number"
+[[ "$max_restarts" =~ ^[0-9]+$ ]] && [ "$max_restarts" -le 100 ] || die "--max-restarts $max_restarts: a count 0..100"
 case "$url" in
   udpm://*ttl=1*)
     [ "${#auth[@]}" -gt 0 ] || die "a ttl=1 run needs its run key: --key-file FILE (the sim's, made with 'hbf-keygen FILE'), or --insecure on an isolated network" ;;
@@ -70,27 +79,63 @@ fi
 [ -n "$out" ] || out="runs/members-$first-$last-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$out/logs" || exit 1
 
-pids=()
+log_of() { printf '%s/logs/learner_%02d.log' "$out" "$1"; }
+declare -A member_of=()    # pid -> member, of the learners running
+declare -A restarts_of=()  # member -> restarts so far
+declare -A restart_why=()  # member -> how it died, each time
+# start_member M DELAY ARGS...: learner M after DELAY seconds, its output
+# appended to its log.
+start_member() {
+  local m=$1 delay=$2; shift 2
+  ( [ "$delay" -gt 0 ] && sleep "$delay"
+    exec "$learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" "$@"
+  ) >>"$(log_of "$m")" 2>&1 &
+  member_of[$!]=$m
+}
 for m in $(seq "$first" "$last"); do
-  "$learner" --member "$m" --lcm-url "$url" "${auth[@]}" --run-id "$run_id" --out "$out" \
-    "${resume[@]}" "${rejoin[@]}" >"$(printf '%s/logs/learner_%02d.log' "$out" "$m")" 2>&1 &
-  pids+=($!)
+  : >"$(log_of "$m")"
+  start_member "$m" 0 "${resume[@]}" "${rejoin[@]}"
 done
 echo "run_members.sh: members $first-$last waiting for the run on $url (logs in $out/logs/)"
 stopped=0
-trap 'stopped=1; kill -TERM "${pids[@]}" 2>/dev/null' INT TERM
+trap 'stopped=1; kill -TERM "${!member_of[@]}" 2>/dev/null' INT TERM
+# Whether learner M ended because the run is gone (its sim lost for good,
+# the run over): a restart would only wait for it.
+run_gone() {
+  tail -n 5 "$(log_of "$1")" 2>/dev/null |
+    grep -aqE 'sim lost: |is ending: nothing to join|no run announced within|ended before it started'
+}
 failed=0
-for i in "${!pids[@]}"; do
-  while true; do
-    wait "${pids[$i]}"; c=$?
-    # wait returns early when a trapped signal arrives; wait again.
-    kill -0 "${pids[$i]}" 2>/dev/null || break
-  done
-  m=$((first + i))
-  if [ "$c" -ne 0 ] && ! { [ "$stopped" -eq 1 ] && [ "$c" -eq 3 ]; }; then
-    echo "run_members.sh: learner $m exited with code $c (see its log)" >&2
-    failed=1
+while [ "${#member_of[@]}" -gt 0 ]; do
+  done_pid=""
+  wait -n -p done_pid "${!member_of[@]}" 2>/dev/null; c=$?
+  if [ -z "${done_pid:-}" ]; then
+    [ "$c" -eq 127 ] && break  # nothing left to wait for
+    continue                   # interrupted by a signal
   fi
+  m=${member_of[$done_pid]}; unset "member_of[$done_pid]"
+  [ "$c" -eq 0 ] && continue
+  [ "$stopped" -eq 1 ] && continue  # stopped here: its code is the stop's
+  how="exited with code $c"
+  [ "$c" -gt 128 ] && how="was killed by signal $((c - 128))"
+  k=${restarts_of[$m]:-0}
+  # Bad input (2) would only fail again; 3 is a stop of its own.
+  if [ "$c" -ne 2 ] && [ "$c" -ne 3 ] && [ "$k" -lt "$max_restarts" ] && ! run_gone "$m"; then
+    k=$((k + 1)); restarts_of[$m]=$k
+    restart_why[$m]="${restart_why[$m]:+${restart_why[$m]}; }$how"
+    delay=$((1 << (k - 1)))
+    echo "run_members.sh: learner $m $how; restarting it in $delay s from its newest checkpoint (restart $k of $max_restarts)" >&2
+    echo "=== run_members.sh: restart $k of learner $m at $(date +%H:%M:%S), after a back-off of $delay s ===" >>"$(log_of "$m")"
+    # --join-timeout: a run that ended meanwhile is not waited for forever.
+    start_member "$m" "$delay" --resume --join-timeout 60 "${rejoin[@]}"
+    continue
+  fi
+  echo "run_members.sh: learner $m $how (see $(log_of "$m"))" >&2
+  failed=1
+done
+for m in "${!restarts_of[@]}"; do
+  times=times; [ "${restarts_of[$m]}" -eq 1 ] && times=time
+  echo "run_members.sh: learner $m was restarted ${restarts_of[$m]} $times (${restart_why[$m]})" >&2
 done
 [ "$stopped" -eq 1 ] && exit 3
 exit "$failed"

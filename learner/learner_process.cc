@@ -354,11 +354,20 @@ std::string LearnerProcess::Impl::LoadRestartPoint() {
       NewestOwnCheckpoint(config_.checkpoint_dir, options_.member);
   // The newest committed set with a part of this member.
   const NewestSet newest = FindNewestSet(out_, options_.member);
-  const ResumeManifest& m = newest.manifest;
-  const std::string part =
-      newest.found
-          ? ResumeDir(out_) + "/" + MemberSetFile(options_.member, m.set)
-          : "";
+  ResumeManifest m = newest.manifest;
+  std::string part = newest.found ? ResumeDir(out_) + "/" +
+                                        MemberSetFile(options_.member, m.set)
+                                  : "";
+  if (!newest.found) {
+    // A folder of its own (another host): its newest part, which holds its
+    // replay memory too; whether hbf-sim committed that set does not
+    // matter to a restart, which rejoins the running run.
+    const int64_t set = NewestMemberPart(ResumeDir(out_), options_.member);
+    if (set >= 0) {
+      m.set = set;
+      part = ResumeDir(out_) + "/" + MemberSetFile(options_.member, set);
+    }
+  }
   const auto mtime = [](const std::string& path) {
     struct stat info {};
     return ::stat(path.c_str(), &info) == 0
@@ -383,7 +392,9 @@ void LearnerProcess::Impl::LoadFromSet(int64_t set, int64_t transitions) {
         "another one: --out)");
   }
   LoadCheckpoint(path, agent_.get());
-  if (!member_.learning || agent_->memory().size() > 0) return;
+  if (!member_.learning || agent_->memory().size() > 0 || transitions == 0) {
+    return;
+  }
   // The memory from the record: every learning transition the sim
   // published, as this member stored it (a non-finite reward never was).
   const int64_t stored = agent_->stats().transitions;
@@ -448,7 +459,10 @@ void LearnerProcess::Impl::MaybeWriteSetPart() {
     } else {
       SaveCheckpoint(*agent_, dir + "/" + file, own_folder);
     }
-    if (own_folder && set_answered_) RemoveSetsBefore(dir, set_answer_.set);
+    // Its own parts only: the folder may be shared with other members.
+    if (own_folder && set_answered_) {
+      RemoveMemberPartsBefore(dir, options_.member, set_answer_.set);
+    }
     answer.file = file;
   } catch (const std::exception& e) {
     answer.error = e.what();

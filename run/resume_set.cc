@@ -174,6 +174,17 @@ void WriteManifest(const std::string& resume_dir,
                       FormatManifest(manifest));
 }
 
+int64_t NewestMemberPart(const std::string& resume_dir, int member) {
+  int64_t newest = -1;
+  for (const std::string& name : ListDir(resume_dir)) {
+    const int64_t set = SetOf(name);
+    if (set >= 0 && name == MemberSetFile(member, set)) {
+      newest = std::max(newest, set);
+    }
+  }
+  return newest;
+}
+
 NewestSet FindNewestSet(const std::string& run_folder, int member) {
   NewestSet newest;
   const std::string dir = ResumeDir(run_folder);
@@ -281,6 +292,16 @@ void PruneSets(const std::string& resume_dir, const ResumeManifest& newest,
 
 void RemoveSetsBefore(const std::string& resume_dir, int64_t set) {
   RemoveSets(resume_dir, set, {});
+}
+
+void RemoveMemberPartsBefore(const std::string& resume_dir, int member,
+                             int64_t set) {
+  for (const std::string& name : ListDir(resume_dir)) {
+    const int64_t of = SetOf(name);
+    if (of >= 0 && of < set && name == MemberSetFile(member, of)) {
+      ::unlink((resume_dir + "/" + name).c_str());
+    }
+  }
 }
 
 std::string FrameStateFile(const char (&magic)[9], const std::string& payload) {

@@ -78,6 +78,11 @@ struct NewestSet {
 };
 NewestSet FindNewestSet(const std::string& run_folder, int member = -1);
 
+/// The highest set number of a part of `member` in `resume_dir`, -1 when
+/// it has none: a learner in a folder of its own has its parts there but
+/// no manifests (hbf-sim commits the sets in the run folder).
+int64_t NewestMemberPart(const std::string& resume_dir, int member);
+
 /// After set `newest` was committed: removes every older set from
 /// `resume_dir`, except the newest one holding the part of each of the
 /// run's `num_members` members that has none in `newest` (a member lost
@@ -88,8 +93,14 @@ void PruneSets(const std::string& resume_dir, const ResumeManifest& newest,
                int num_members);
 
 /// Removes the files of every set older than `set` from `resume_dir`, as
-/// PruneSets does (for a learner keeping a folder of its own).
+/// PruneSets does.
 void RemoveSetsBefore(const std::string& resume_dir, int64_t set);
+
+/// Removes `member`'s parts of the sets older than `set`, and nothing else:
+/// for a learner keeping a folder of its own, which the other members
+/// started by the same run_members.sh share.
+void RemoveMemberPartsBefore(const std::string& resume_dir, int member,
+                             int64_t set);
 
 /// Frames a state file: 8-byte magic, u32 kResumeFormatVersion, payload,
 /// u32 CRC-32 of everything before it.

@@ -1,6 +1,10 @@
 // Runs over several test hosts (network namespaces joined by a bridge, LCM
 // ttl=1) equal the single-host run; ttl=0 keeps traffic on its host.
+#include <signal.h>
+
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -129,6 +133,151 @@ TEST(MultiHostTest, AMemberJoinsARunningRunFromAnotherHost) {
   EXPECT_GT(ReadCsv(dir + "/h2/learner_03.csv").size(), 2u);
   EXPECT_TRUE(Contains(ReadText(run + "/status"), "member 3 was lost for"))
       << ReadText(run + "/status");
+}
+
+// A member on another host that dies is restarted there by
+// run_members.sh from its own newest part (docs/resume.md, "Self-healing
+// members"); the run goes on meanwhile and completes.
+TEST(MultiHostTest, ARemoteMemberThatDiesIsRestartedByRunMembers) {
+  const std::string dir = FreshDir("multihost_restart");
+  const std::string key = MakeKey(dir);
+  TestHosts hosts(2, 19);
+  ASSERT_TRUE(hosts.ok());
+  const std::string url = std::string(kGroup) + "7819?ttl=1";
+  const std::string run = dir + "/run";
+  Background members(hosts.In(2,
+                              "launch_scripts/run_members.sh --members 2-3 "
+                              "--key-file " +
+                                  key + " --lcm-url '" + url +
+                                  "' --run-id 819 --out " + dir + "/h2"),
+                     dir + "/h2.txt");
+  Background sim(hosts.In(1, LaunchLocal() + SmallRun(4, 12000, 7819, 819) +
+                                 " --run.checkpoint_every_episodes 2"
+                                 " --run.start_timeout_s 120 --ttl 1 "
+                                 "--key-file " +
+                                 key + " --members 0-1 --run.out " + run),
+                 dir + "/h1.txt");
+  const std::string log = dir + "/h2/logs/learner_03.log";
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return ReadCsv(run + "/episodes.csv").size() >= 5 &&
+               RunCommand(
+                   "ls '" + dir +
+                   "/h2/resume' | grep -qE '^member_03[.]set_[0-9]+[.]ckpt$'")
+                       .exit_code == 0;
+      },
+      90))
+      << sim.Output() << ReadText(log);
+  // On host 2, the namespace of its script.
+  const auto pids = FindProcesses({"hbf-learner", "--member 3", "7819"},
+                                  std::to_string(members.pid()));
+  ASSERT_EQ(pids.size(), 1u);
+  ASSERT_EQ(kill(pids[0], SIGKILL), 0);
+  const std::string parts_at_kill =
+      RunCommand("ls -l '" + dir + "/h2/resume'").output;
+  // Lost for a while, back: the run completes with exit 4; the members'
+  // script ends cleanly, having restarted it once.
+  EXPECT_EQ(sim.Wait(180), 4) << sim.Output();
+  EXPECT_EQ(members.Wait(60), 0) << members.Output();
+  const std::string output = members.Output();
+  EXPECT_TRUE(Contains(output,
+                       "learner 3 was killed by signal 9; restarting it in 1 s "
+                       "from its newest checkpoint (restart 1 of 3)"))
+      << output;
+  EXPECT_TRUE(Contains(output,
+                       "learner 3 was restarted 1 time (was killed by signal "
+                       "9)"))
+      << output;
+  // It came back from its own part, kept in its own folder with its memory.
+  const std::string text = ReadText(log);
+  EXPECT_TRUE(Contains(text, "=== run_members.sh: restart 1 of learner 3"))
+      << text;
+  EXPECT_TRUE(Contains(
+      text, "from its last checkpoint " + dir + "/h2/resume/member_03.set_"))
+      << text << "\nits parts when it was killed:\n"
+      << parts_at_kill;
+  EXPECT_TRUE(Contains(ReadText(run + "/status"),
+                       "completed, but member 3 was lost for "))
+      << ReadText(run + "/status");
+}
+
+// Scale (docs/multi-machine.md, "64 members on 4 hosts"): 64 members, 16 on
+// each of 4 hosts, with a run key, complete a lockstep and a real-time run.
+// Small networks and memories, so that 64 learners fit a 2-core machine.
+void RunSixtyFourMembers(const std::string& name, int port,
+                         const std::string& mode_flags, int steps) {
+  SCOPED_TRACE(name);
+  const std::string dir = FreshDir(name);
+  const std::string key = MakeKey(dir);
+  TestHosts hosts(4, port - 7800);
+  ASSERT_TRUE(hosts.ok());
+  const std::string id = std::to_string(port);
+  const std::string url = std::string(kGroup) + id + "?ttl=1";
+  std::vector<std::unique_ptr<Background>> others;
+  for (int h = 2; h <= 4; ++h) {
+    const std::string members =
+        std::to_string(16 * (h - 1)) + "-" + std::to_string(16 * h - 1);
+    others.push_back(std::make_unique<Background>(
+        hosts.In(h, "launch_scripts/run_members.sh --members " + members +
+                        " --key-file " + key + " --lcm-url '" + url +
+                        "' --run-id " + id + " --out " + dir + "/h" +
+                        std::to_string(h)),
+        dir + "/h" + std::to_string(h) + ".txt"));
+  }
+  const auto run = RunCommand(hosts.In(
+      1, LaunchLocal() + SmallRun(64, steps, port, port) + mode_flags +
+             " --ddpg.layer1 16 --ddpg.layer2 16 --ddpg.memory_size 2000"
+             " --ddpg.observation_steps " +
+             std::to_string(steps / 2) +
+             " --run.checkpoint_every_episodes 2"
+             " --run.start_timeout_s 120 --ttl 1 --key-file " +
+             key + " --members 0-15 --run.out " + dir + "/run"));
+  // Real time on a busy machine may lose a member for a few steps (exit 4,
+  // "completed, but ..."); lockstep never.
+  const bool realtime = !mode_flags.empty();
+  EXPECT_TRUE(run.exit_code == 0 || (realtime && run.exit_code == 4))
+      << run.output;
+  for (auto& h : others) EXPECT_EQ(h->Wait(60), 0) << h->Output();
+  const std::string status = ReadText(dir + "/run/status");
+  EXPECT_EQ(status.rfind("completed", 0), 0u) << status;
+  if (!realtime) EXPECT_EQ(status, "completed\n");
+  // Whole-run sets at that scale: every member wrote its part, the remote
+  // ones into their own folders.
+  EXPECT_TRUE(
+      Contains(ReadText(dir + "/run/logs/sim.log"), "written (64 members, "))
+      << ReadText(dir + "/run/logs/sim.log");
+  EXPECT_EQ(RunCommand("ls '" + dir + "/h4/resume' | grep -q member_63.set_")
+                .exit_code,
+            0);
+  // Every member of every host took part: its proposals decided steps.
+  const auto arbiter = ReadCsv(dir + "/run/arbiter.csv");
+  std::vector<double> received(64, 0), decided(64, 0);
+  for (size_t r = 1; r < arbiter.size(); ++r) {
+    const int m = std::stoi(arbiter[r][2]);
+    ASSERT_TRUE(m >= 0 && m < 64) << m;
+    decided[static_cast<size_t>(m)] += std::stod(arbiter[r][3]);
+    received[static_cast<size_t>(m)] +=
+        std::stod(arbiter[r][3]) - std::stod(arbiter[r][7]);
+  }
+  for (int m = 0; m < 64; ++m) {
+    EXPECT_GT(decided[static_cast<size_t>(m)], 0) << "member " << m;
+    EXPECT_GT(received[static_cast<size_t>(m)],
+              0.9 * decided[static_cast<size_t>(m)])
+        << "member " << m;
+  }
+  // Every message was authenticated, none refused.
+  EXPECT_EQ(
+      SummaryValue(dir + "/run/arbiter_summary.txt", "bus_unauthenticated"), 0);
+  EXPECT_GT(ReadCsv(dir + "/h4/learner_63.csv").size(), 1u);
+}
+
+TEST(MultiHostTest, SixtyFourMembersOnFourHostsCompleteInLockstep) {
+  RunSixtyFourMembers("multihost_64_lockstep", 7826, "", 400);
+}
+
+TEST(MultiHostTest, SixtyFourMembersOnFourHostsCompleteInRealTime) {
+  RunSixtyFourMembers("multihost_64_realtime", 7827,
+                      " --run.mode realtime --run.time_scale 1", 300);
 }
 
 TEST(MultiHostTest, APlantOnAnotherHostRunsAsTheEnvironmentInside) {

@@ -125,12 +125,15 @@ inline std::string NetworkNamespace(const std::string& pid) {
 
 /// The pids of the processes whose command line contains every one of
 /// `parts` (e.g. one learner of one run), in this test's own network
-/// namespace only: /proc shows every process of the machine, and a signal
-/// must never reach another test's run (or anyone else's) whose run id
-/// happens to contain the same digits.
-inline std::vector<pid_t> FindProcesses(const std::vector<std::string>& parts) {
+/// namespace only (or that of process `namespace_of`, e.g. a test host's
+/// script): /proc shows every process of the machine, and a signal must
+/// never reach another test's run (or anyone else's) whose run id happens
+/// to contain the same digits.
+inline std::vector<pid_t> FindProcesses(
+    const std::vector<std::string>& parts,
+    const std::string& namespace_of = "self") {
   std::vector<pid_t> found;
-  const std::string own_namespace = NetworkNamespace("self");
+  const std::string own_namespace = NetworkNamespace(namespace_of);
   DIR* proc = opendir("/proc");
   if (proc == nullptr) return found;
   while (dirent* entry = readdir(proc)) {

@@ -188,5 +188,28 @@ TEST(ResumeSetTest, PruningKeepsTheNewestPartOfAMemberTheNewestSetLacks) {
   EXPECT_TRUE(Exists(dir + "/" + ManifestFile(40)));
 }
 
+TEST(ResumeSetTest, TheNewestPartOfAMemberInAFolderOfItsOwnIsFound) {
+  // A learner on another host: its parts, no manifests.
+  const std::string run = FreshRun("own_folder");
+  const std::string dir = ResumeDir(run);
+  EXPECT_EQ(NewestMemberPart(dir, 3), -1);
+  Write(dir + "/" + MemberSetFile(3, 176), "part");
+  Write(dir + "/" + MemberSetFile(3, 179), "part");
+  Write(dir + "/" + MemberSetFile(2, 185), "another member's");
+  Write(dir + "/" + MemberSetFile(3, 190) + ".tmp", "not committed");
+  EXPECT_EQ(NewestMemberPart(dir, 3), 179);
+  EXPECT_EQ(NewestMemberPart(dir, 2), 185);
+  EXPECT_EQ(NewestMemberPart(dir, 13), -1);
+  EXPECT_EQ(NewestMemberPart(run + "/missing", 3), -1);
+  // A member removes its own older parts, never another member's (two
+  // members of one run_members.sh share the folder).
+  RemoveMemberPartsBefore(dir, 3, 179);
+  EXPECT_FALSE(Exists(dir + "/" + MemberSetFile(3, 176)));
+  EXPECT_TRUE(Exists(dir + "/" + MemberSetFile(3, 179)));
+  RemoveMemberPartsBefore(dir, 2, 200);
+  EXPECT_FALSE(Exists(dir + "/" + MemberSetFile(2, 185)));
+  EXPECT_TRUE(Exists(dir + "/" + MemberSetFile(3, 179)));
+}
+
 }  // namespace
 }  // namespace hbf
