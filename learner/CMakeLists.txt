@@ -29,7 +29,8 @@ set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # The single-agent trainer: library code (testable) and a thin main.
 add_library(hbf_single_trainer STATIC single_trainer.cc)
-target_link_libraries(hbf_single_trainer PUBLIC hbf_learner hbf_experiment hbf_envs)
+target_link_libraries(hbf_single_trainer PUBLIC hbf_learner hbf_experiment hbf_resume
+                      hbf_envs)
 add_executable(hbf-train-single train_single_main.cc)
 target_link_libraries(hbf-train-single PRIVATE hbf_single_trainer
                       Boost::program_options)

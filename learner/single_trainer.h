@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -30,6 +31,14 @@ struct SingleTrainerOptions {
   bool save_replay = false;   // include the replay memory in the checkpoint
   std::ostream* progress = nullptr;  // progress lines; null = silent
   double progress_interval_s = 5.0;  // wall seconds between progress lines
+  // Whole-run checkpoint sets in out_dir/resume (docs/resume.md, "A single
+  // learner"): one after every this many learning episodes (0 = none).
+  int checkpoint_every_episodes = 0;
+  // Continue the run in out_dir from its newest set instead of starting it.
+  bool resume = false;
+  // Asked between two episodes: true stops the run there, after a set
+  // when sets are on (a stop signal).
+  std::function<bool()> stop_requested;
 };
 
 /// One test episode's row of results.csv.
@@ -48,6 +57,9 @@ struct SingleTrainerResult {
   int64_t updates = 0;
   bool diverged = false;
   double wall_s = 0;
+  bool stopped = false;           // stop_requested ended it early
+  int64_t resumed_from_set = -1;  // the set it continued from, -1 = none
+  int64_t sets_written = 0;
   /// Mean of the last `n` test returns (all of them if fewer).
   double MeanLastTestReturns(int n) const;
 };
@@ -59,8 +71,14 @@ struct SingleTrainerResult {
 /// hbf-sim).
 /// Timeouts bootstrap, failures are absorbing. With out_dir set, writes
 /// results.csv (one row per test episode), episodes.csv (one row per
-/// episode), config.ini and, at the end, checkpoint.bin. Throws
-/// std::invalid_argument for bad options and std::runtime_error for files.
+/// episode), config.ini and, at the end, checkpoint.bin; with sets on, a
+/// set (the agent with its replay memory, the schedule's counters and the
+/// environment's start-state generator) every checkpoint_every_episodes
+/// learning episodes and at a stop, removed once the run completed. A run
+/// resumed from a set is bit-identical to the same run uninterrupted (its
+/// files but for wall_s). Throws std::invalid_argument for bad options
+/// (a resume that cannot be done: no set, other options, a completed run)
+/// and std::runtime_error for files.
 SingleTrainerResult RunSingleTrainer(const SingleTrainerOptions& options);
 
 }  // namespace hbf

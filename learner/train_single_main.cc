@@ -7,6 +7,8 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/process_main.h"
+#include "common/signals.h"
 #include "learner/ddpg_config.h"
 #include "learner/single_trainer.h"
 
@@ -29,7 +31,13 @@ int main(int argc, char** argv) {
       "start from this checkpoint")(
       "no-learning", "act but never train (e.g. a loaded checkpoint)")(
       "save-replay", po::bool_switch(&options.save_replay),
-      "include the replay memory in the final checkpoint");
+      "include the replay memory in the final checkpoint")(
+      "checkpoint-every-episodes",
+      po::value<int>(&options.checkpoint_every_episodes)->default_value(10),
+      "with --out: a whole-run checkpoint set every this many learning "
+      "episodes, to resume from (0 = none; docs/resume.md)")(
+      "resume", po::bool_switch(&options.resume),
+      "continue the run in --out from its newest set (the same options)");
   // The defaults are the original single agent's (OU noise), not the
   // ensemble member's (SingleAgentDdpgDefaults).
   const hbf::DdpgConfig defaults = hbf::SingleAgentDdpgDefaults();
@@ -59,8 +67,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.progress = &std::cout;
+  if (options.out_dir.empty()) options.checkpoint_every_episodes = 0;
+  // Ctrl-C / SIGTERM: the episode in progress ends (a few seconds at most
+  // for one learner), a set is written, and the run can be resumed (exit
+  // 3).
+  hbf::InstallStopHandlers();
+  options.stop_requested = [] { return hbf::StopRequested(); };
   try {
     const hbf::SingleTrainerResult result = hbf::RunSingleTrainer(options);
+    if (result.stopped) {
+      std::cout << "stopped by signal " << hbf::StopSignal() << " after "
+                << result.learning_steps << " learning steps"
+                << (options.checkpoint_every_episodes > 0
+                        ? "; continue with the same options and --resume"
+                        : "")
+                << "\n";
+      return hbf::kExitStopped;
+    }
     std::cout << "done: " << result.learning_steps << " learning steps, "
               << result.learning_episodes << " learning episodes, "
               << result.updates << " updates, " << result.tests.size()

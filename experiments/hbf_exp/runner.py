@@ -5,12 +5,12 @@
 <out>/runs/<cell>/   the run folder (hbf-sim's or hbf-train-single's files)
                      plus cell.txt (what the cell is) and runner_output.log
 
-A run folder whose `status` is `completed` is never redone. An ensemble
-run cut off half-way (killed, stopped, failed) that holds a whole-run
-checkpoint set of the same command is resumed from its newest set
-(run_local.sh --resume, docs/resume.md); any other unfinished folder of a
-cell (no set yet, a single learner, a resume that was refused) is deleted
-and run again. Single-learner folders get their `status` from the runner
+A run folder whose `status` is `completed` is never redone. A run cut
+off half-way (killed, stopped, failed) that holds a whole-run checkpoint
+set of the same command is resumed from its newest set (an ensemble with
+run_local.sh --resume, a single learner with hbf-train-single --resume,
+docs/resume.md); any other unfinished folder of a cell (no set yet, a
+resume that was refused) is deleted and run again. Single-learner folders get their `status` from the runner
 (hbf-train-single writes none): `completed` once it exited 0 and wrote
 checkpoint.bin.
 """
@@ -213,9 +213,9 @@ class Runner:
 
     def resumable(self, cell):
         """Whether the cut-off run of `cell` can go on from a checkpoint set:
-        an ensemble run of the same command with a set's manifest."""
+        a run of the same command with a set's manifest."""
         folder = self.folder(cell)
-        if cell.kind != "ensemble" or cell.name in self.no_resume:
+        if cell.name in self.no_resume:
             return False
         try:
             manifests = [n for n in os.listdir(os.path.join(folder, "resume"))
@@ -236,9 +236,13 @@ class Runner:
             output = open(os.path.join(folder, "runner_output.log"), "a")
             output.write("[exp] %s: resuming from its newest checkpoint set\n" % now_text())
             output.flush()
+            if cell.kind == "single":
+                # The same options (hbf-train-single checks them).
+                args = self.command(cell) + ["--resume"]
+            else:
+                args = [self.run_local, "--resume", folder, "--build-dir", self.build]
             proc = subprocess.Popen(
-                [self.run_local, "--resume", folder, "--build-dir", self.build],
-                stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                args, stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                 cwd=self.root, env=env)
             output.close()
             self.log("resume %s at %d learning steps" % (cell.name, self.resumed[cell.name]))
@@ -389,8 +393,9 @@ class Runner:
                 time.sleep(0.2)
         finally:
             if running:
-                self.say("stopping %d run(s); next time ensembles resume from their newest "
-                         "checkpoint set, the others are redone" % len(running))
+                self.say("stopping %d run(s) at the end of their episodes; next time they "
+                         "resume from their newest checkpoint set (a run without one is "
+                         "redone)" % len(running))
                 for cell, proc, _ in running:
                     if proc.poll() is None:
                         proc.send_signal(signal.SIGTERM)

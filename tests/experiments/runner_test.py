@@ -224,6 +224,53 @@ class RunnerTest(unittest.TestCase):
         self.assertEqual(strip(whole_results), strip(cut_results))
         self.assertGreater(len(whole_results), 5)
 
+    def test_a_cut_off_single_learner_resumes_from_its_newest_set(self):
+        # The group's member 1 alone (hbf-train-single writes a set every
+        # 10 learning episodes, docs/resume.md "A single learner").
+        grid = os.path.join(self.dir, "single.ini")
+        with open(grid, "w") as f:
+            f.write("[grid]\nstrategies = DC\ngroups = tiny: tiny.ini\n"
+                    "modes = online\nseeds = 1\nsteps = 4000\nsingles = tiny:1\n")
+        whole = os.path.join(self.dir, "whole")
+        self.run_grid(grid, whole)
+        cut = os.path.join(self.dir, "cut")
+        proc = subprocess.Popen([sys.executable, HBF_EXP, "run", grid, "--out", cut, "--build-dir",
+                                 BUILD, "--jobs", "1"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.time() + 120
+        killed = False
+        single = None
+        while time.time() < deadline and proc.poll() is None:
+            runs = os.path.join(cut, "runs")
+            for c in (os.listdir(runs) if os.path.isdir(runs) else []):
+                resume = os.path.join(runs, c, "resume")
+                if c.startswith("single_") and os.path.isdir(resume) and any(
+                        n.endswith(".manifest") and int(n[4:10]) >= 15 for n in os.listdir(resume)):
+                    single = c
+            if single:
+                os.killpg(proc.pid, signal.SIGKILL)
+                killed = True
+                break
+            time.sleep(0.02)
+        proc.wait()
+        self.assertTrue(killed, "the runner ended before it could be killed")
+        time.sleep(0.5)
+        folder = os.path.join(cut, "runs", single)
+        self.assertNotEqual(status(folder), "completed")
+        self.run_grid(grid, cut)
+        log = read(os.path.join(cut, "runner.log"))
+        self.assertIn(" resume %s at " % single, log)
+        self.assertEqual(starts(cut)[single], 1, "the cut-off single was redone, not resumed")
+        self.assertEqual(status(folder), "completed")
+        self.assertIn("resuming from checkpoint set", read(os.path.join(folder, "runner_output.log")))
+        strip = lambda rows: [",".join(r.split(",")[:-1]) for r in rows]  # noqa: E731
+        for name in ("results.csv", "episodes.csv"):
+            a = read(os.path.join(whole, "runs", single, name)).splitlines()
+            b = read(os.path.join(folder, name)).splitlines()
+            self.assertEqual(strip(a), strip(b), name)
+            self.assertGreater(len(a), 3)
+        self.assertFalse(os.path.exists(os.path.join(folder, "resume")))
+
     def test_prelearned_members_load_their_checkpoints(self):
         grid = self.write_grid("pre.ini", modes="prelearned", seeds="1",
                                extra="single_steps = 1000\nprelearned_steps = 200")

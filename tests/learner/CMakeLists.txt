@@ -16,6 +16,9 @@ hbf_test(checkpoint_files_test LIBS hbf_learner)
 hbf_test(memory_estimate_test LIBS hbf_learner)
 hbf_test(single_trainer_test SOURCES single_trainer_test.cc
          LIBS hbf_single_trainer LABELS learning TIMEOUT 300)
+hbf_test(single_trainer_resume_test LIBS hbf_single_trainer)
+target_compile_options(single_trainer_resume_test PRIVATE
+                       -Wno-maybe-uninitialized)
 # The learning check's budget (docs/learner.md gives the figures).
 target_compile_definitions(single_trainer_test PRIVATE
   HBF_PENDULUM_STEPS=40000 HBF_PENDULUM_L1=200 HBF_PENDULUM_L2=150)
