@@ -27,7 +27,9 @@
 #include "common/process_main.h"
 #include "common/settings.h"
 #include "common/signals.h"
+#include "common/wire_check.h"
 #include "hbf/run_announce_t.hpp"
+#include "hbf/wire_rules.hpp"
 
 namespace po = boost::program_options;
 
@@ -65,10 +67,15 @@ int main(int argc, char** argv) {
     bus.SubscribeRaw(channels, [&](const lcm::ReceiveBuffer& buffer,
                                    const std::string& channel) {
       if (channel == hbf::kRunChannel) {
+        // Checked: a forged length must not reach lcm-gen's decoder.
         hbf::run_announce_t msg;
-        if (msg.decode(buffer.data, 0, buffer.data_size) > 0 &&
-            msg.phase == hbf::run_announce_t::STOPPING) {
-          sim_stopping = true;
+        try {
+          if (hbf::CheckedDecode(buffer.data, buffer.data_size, &msg).ok() &&
+              msg.phase == hbf::run_announce_t::STOPPING) {
+            sim_stopping = true;
+          }
+        } catch (const std::exception&) {
+          // Undecodable: recorded as it came, followed by nothing.
         }
       } else if (channel == hbf::kRunEndChannel) {
         run_ended = true;
