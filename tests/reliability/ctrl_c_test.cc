@@ -79,11 +79,14 @@ TEST(CtrlCTest, AStopIsAStopWhenTheArbiterStoppedAloneFirst) {
   EXPECT_TRUE(Contains(status, "(the previous set holds the run)")) << status;
 }
 
+// A member stopped alone waits a second for the sim's stop, hears none and
+// stops; the run goes on without it. Long enough that the run sees it
+// missing after that second.
 TEST(CtrlCTest, AMemberStoppedAloneIsReportedWhenTheRunCompletes) {
   const std::string dir = FreshDir("ctrlc_one_member");
   const std::string run = dir + "/run";
   Background script(
-      LaunchLocal() + SmallRun(4, 3000, 7863, 7863) + " --run.out " + run,
+      LaunchLocal() + SmallRun(4, 15000, 7863, 7863) + " --run.out " + run,
       dir + "/script.txt");
   ASSERT_TRUE(
       WaitFor([&] { return ReadCsv(run + "/episodes.csv").size() >= 3; }, 90))
