@@ -592,11 +592,7 @@ int ArbiterProcess::Impl::Run() {
     }
   }
   if (gathering_->pending()) Decide();
-  // It followed the sim's stop to the run's end: stopped, with the run.
-  if (StopRequested() && outcome.completed()) {
-    outcome = Outcome::StoppedBySignal(StopSignal());
-    outcome.reason += ", with the run";
-  }
+  outcome = RunWatcher::AfterTheRun(outcome);
   state_ = arbiter_status_t::FINISHED;
   PublishStatus(true);
   try {

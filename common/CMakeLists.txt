@@ -1,8 +1,9 @@
 # common/: what every part of hbf shares, in two libraries so that the build
 # itself keeps LCM out of the algorithms (docs/architecture.md):
 #   hbf_base  files, CSV, settings, signals and the stop rules on them,
-#             thread priorities, huge pages, sequence counting, LCM URL checks, the bounded check of encoded
-#             messages (wire_check), run key files and when a run needs one
+#             thread priorities, huge pages, sequence counting, LCM URL
+#             checks, the bounded check of encoded messages (wire_check),
+#             run key files and when a run needs one
 #             (key_file, run_key_policy); header-only random numbers, clocks and
 #             checks. No LCM.
 #   hbf_bus   LcmBus, its kernel-side channel filter, its own receive socket

@@ -398,7 +398,7 @@ while [ -z "$sim_code" ]; do
         # gone (it ended before it started, or is ending) would only wait.
         if [ "$code" -ne 2 ] && [ "$stopped" -eq 0 ] && kill -0 "$sim_pid" 2>/dev/null &&
            ! tail -n 5 "$(learner_log "${role#learner }")" 2>/dev/null |
-             grep -aqE 'ended before it started|is ending: nothing to join|sim lost: '; then
+             grep -aqE 'sim lost: |is ending: nothing to join|no run announced within|ended before it started'; then
           how="exited with code $code"
           [ "$code" -gt 128 ] && how="was killed by signal $((code - 128))"
           restart_learner "${role#learner }" "$how" && { unset 'exit_code_of[$role]'; continue; }

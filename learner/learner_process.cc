@@ -904,11 +904,7 @@ int LearnerProcess::Impl::Run() {
       break;
     }
   }
-  // It followed the sim's stop to the run's end: stopped, with the run.
-  if (StopRequested() && outcome.completed()) {
-    outcome = Outcome::StoppedBySignal(StopSignal());
-    outcome.reason += ", with the run";
-  }
+  outcome = RunWatcher::AfterTheRun(outcome);
   state_ = learner_status_t::FINISHED;
   if (trainer_) trainer_->Stop();  // after the update in progress
   // A checkpoint that could not be written loses the agent: a failure of

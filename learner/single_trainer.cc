@@ -1,15 +1,14 @@
 #include "learner/single_trainer.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
 #include <ostream>
-#include <stdexcept>
-
-#include <unistd.h>
-
 #include <sstream>
+#include <stdexcept>
 
 #include "common/files.h"
 #include "common/random.h"

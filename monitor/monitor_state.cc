@@ -156,7 +156,6 @@ void MonitorState::OnReady(const ready_t& msg, int64_t now_us) {
   Member* member = MemberOf(msg.member, msg.run_id);
   if (member == nullptr) return;
   member->processes.insert({msg.host, msg.pid});
-  member->row.processes = static_cast<int>(member->processes.size());
 }
 
 void MonitorState::OnLearnerStatus(const learner_status_t& msg,
@@ -239,6 +238,7 @@ MonitorView MonitorState::View(int64_t now_us) const {
   for (const Member& m : members_) {
     MemberRow row = m.row;
     row.alive = row.heard && now_us - m.last_heard_us <= kAliveTimeoutUs;
+    row.processes = static_cast<int>(m.processes.size());
     if (learning > 0) {
       row.active_share = static_cast<double>(m.active_learning) /
                          static_cast<double>(learning);

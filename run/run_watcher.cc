@@ -64,6 +64,13 @@ bool RunWatcher::StopNow(const std::string& who) {
   return false;
 }
 
+Outcome RunWatcher::AfterTheRun(Outcome outcome) {
+  if (!StopRequested() || !outcome.completed()) return outcome;
+  Outcome stopped = Outcome::StoppedBySignal(StopSignal());
+  stopped.reason += ", with the run";
+  return stopped;
+}
+
 bool RunWatcher::WaitForRun(double timeout_s, const std::string& who) {
   std::fprintf(stderr, "[%s] waiting for a run on %s\n", who.c_str(),
                bus_->url().c_str());

@@ -8,6 +8,7 @@
 #include "common/lcm_bus.h"
 #include "hbf/ready_t.hpp"
 #include "hbf/run_announce_t.hpp"
+#include "run/outcome.h"
 
 namespace hbf {
 
@@ -44,6 +45,10 @@ class RunWatcher {
   bool StopNow(const std::string& who);
   /// When this process's latest wait for messages began.
   void Polled(int64_t started_us) { polled_us_ = started_us; }
+  /// The outcome of a process whose loop ended as `outcome`: a run that
+  /// ended after this process followed the sim's stop is a stop, "with the
+  /// run".
+  static Outcome AfterTheRun(Outcome outcome);
 
   /// The first announcement of the joined run (call after WaitForRun).
   const run_announce_t& announce() const { return *announce_; }

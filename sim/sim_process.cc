@@ -168,6 +168,7 @@ class SimProcess::Impl : public EpisodeDriver {
   int64_t resumes_ = 0;             // times this run was resumed, this one too
   std::string checkpoint_failure_;  // the first set that was not written
   int64_t last_set_taken_ = -1;     // the set last asked for (committed or not)
+  std::string last_set_failure_;    // why it was not committed, "" if it was
   SimStopRule stop_rule_;
   std::string stop_detail_;   // what a deferred stop left, for the status
   std::vector<int8_t> live_;  // per member, the arbiter's latest status
@@ -422,32 +423,27 @@ bool SimProcess::Impl::StopNow() {
 }
 
 void SimProcess::Impl::StopAtBoundary(int64_t next_episode) {
-  if (next_episode == first_episode_ || last_set_taken_ == next_episode) {
-    // Nothing ran since the run started or resumed, or the set of this
-    // boundary was just taken.
-    if (last_set_taken_ == next_episode && checkpoint_failure_.empty()) {
-      stop_detail_ = "at the end of episode " +
-                     std::to_string(next_episode - 1) + ", set " +
-                     std::to_string(next_episode) + " written";
-    } else if (resume_ && next_episode == first_episode_) {
-      stop_detail_ = "before an episode ran; set " +
-                     std::to_string(resume_->manifest.set) +
-                     " still holds the run";
-    } else {
-      stop_detail_ = "before its first episode";
-    }
+  if (next_episode == first_episode_) {
+    // Nothing ran since the run started or resumed.
+    stop_detail_ = resume_ ? "before an episode ran; set " +
+                                 std::to_string(resume_->manifest.set) +
+                                 " still holds the run"
+                           : "before its first episode";
     return;
   }
-  const std::string failure = TakeSet(next_episode - 1);
-  if (failure.empty()) {
-    stop_detail_ = "at the end of episode " + std::to_string(next_episode - 1) +
-                   ", set " + std::to_string(next_episode) + " written";
-  } else {
-    stop_detail_ = "at the end of episode " + std::to_string(next_episode - 1) +
-                   ", but its set could not be written (" + failure +
-                   "); the previous set holds the run";
-    if (checkpoint_failure_.empty()) checkpoint_failure_ = failure;
+  // The set of this boundary, unless the periodic one was just taken.
+  if (last_set_taken_ != next_episode) {
+    const std::string failure = TakeSet(next_episode - 1);
+    if (!failure.empty() && checkpoint_failure_.empty()) {
+      checkpoint_failure_ = failure;
+    }
   }
+  stop_detail_ = "at the end of episode " + std::to_string(next_episode - 1);
+  stop_detail_ += last_set_failure_.empty()
+                      ? ", set " + std::to_string(next_episode) + " written"
+                      : ", but its set could not be written (" +
+                            last_set_failure_ +
+                            "); the previous set holds the run";
 }
 
 std::string SimProcess::Impl::TakeSet(int64_t episode) {
@@ -482,6 +478,7 @@ std::string SimProcess::Impl::TakeSet(int64_t episode) {
   // Real time: the plant's clock waited for the set between two episodes
   // (no tick was due); it goes on a period from now.
   if (ticks_) ticks_->Restart(MonotonicMicros() + WallPeriodUs(config_));
+  last_set_failure_ = failure;
   return failure;
 }
 
@@ -1216,9 +1213,16 @@ int SimProcess::Impl::Run() {
     for (int64_t episode = first_episode_;
          schedule_.StartsEpisode(episode, tally_.learning_steps); ++episode) {
       const bool test = schedule_.IsTestEpisode(episode);
-      if (!StopNow() && stop_rule_.at_boundary()) StopAtBoundary(episode);
-      if (StopNow() || stop_rule_.at_boundary() ||
-          !RunOneEpisode(episode, test)) {
+      if (StopNow()) {
+        completed = false;
+        break;
+      }
+      if (stop_rule_.at_boundary()) {  // a deferred stop: here it ends
+        StopAtBoundary(episode);
+        completed = false;
+        break;
+      }
+      if (!RunOneEpisode(episode, test)) {
         completed = false;
         break;
       }
@@ -1228,9 +1232,7 @@ int SimProcess::Impl::Run() {
     // A file that cannot be written (e.g. a full disk), the bus, or a lost
     // plant: the run fails, ends for the others, and says why (a stop
     // interrupting the wait for a plant is a stop).
-    const bool stopped_now =
-        StopRequested() && (!stop_rule_.at_boundary() || StopRepeated());
-    if (!stopped_now) failure_ = e.what();
+    if (!stop_rule_.StopNow(ReadStopSignals(), false)) failure_ = e.what();
     completed = false;
   }
   if (!completed && stop_rule_.at_boundary() && stop_detail_.empty()) {

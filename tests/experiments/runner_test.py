@@ -114,6 +114,33 @@ class RunnerTest(unittest.TestCase):
         self.assertEqual(done.returncode, 0, done.stdout)
         return done.stdout
 
+    def kill_when_a_set_is_written(self, grid, out, prefix, at_least):
+        """Runs `grid` into `out` and kills the runner and all it started
+        (SIGKILL, as the end of a session does) once a cell whose name
+        starts with `prefix` committed a set numbered `at_least` or more;
+        returns that cell."""
+        proc = subprocess.Popen([sys.executable, HBF_EXP, "run", grid, "--out", out, "--build-dir",
+                                 BUILD, "--jobs", "1"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.time() + 120
+        found = None
+        runs = os.path.join(out, "runs")
+        while found is None and time.time() < deadline and proc.poll() is None:
+            for c in (os.listdir(runs) if os.path.isdir(runs) else []):
+                resume = os.path.join(runs, c, "resume")
+                if c.startswith(prefix) and os.path.isdir(resume) and any(
+                        n.endswith(".manifest") and int(n[4:10]) >= at_least
+                        for n in os.listdir(resume)):
+                    found = c
+            if found is None:
+                time.sleep(0.02)
+        if found is not None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        self.assertIsNotNone(found, "the runner ended before it could be killed")
+        time.sleep(0.5)
+        return found
+
     def report(self, out, report_dir):
         done = exp("report", out, "--out", report_dir)
         self.assertEqual(done.returncode, 0, done.stdout)
@@ -189,26 +216,8 @@ class RunnerTest(unittest.TestCase):
         whole = os.path.join(self.dir, "whole")
         self.run_grid(grid, whole)
         cut = os.path.join(self.dir, "cut")
-        proc = subprocess.Popen([sys.executable, HBF_EXP, "run", grid, "--out", cut, "--build-dir",
-                                 BUILD, "--jobs", "1"], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL, start_new_session=True)
-        deadline = time.time() + 120
-        killed = False
-        while time.time() < deadline and proc.poll() is None:
-            runs = os.path.join(cut, "runs")
-            cells = os.listdir(runs) if os.path.isdir(runs) else []
-            sets = [n for c in cells if os.path.isdir(os.path.join(runs, c, "resume"))
-                    for n in os.listdir(os.path.join(runs, c, "resume")) if n.endswith(".manifest")
-                    and int(n[4:10]) >= 3]
-            if sets:
-                os.killpg(proc.pid, signal.SIGKILL)
-                killed = True
-                break
-            time.sleep(0.05)
-        proc.wait()
-        self.assertTrue(killed, "the runner ended before it could be killed")
-        time.sleep(0.5)
-        (cell,) = os.listdir(os.path.join(cut, "runs"))
+        cell = self.kill_when_a_set_is_written(grid, cut, "", 3)
+        self.assertEqual(os.listdir(os.path.join(cut, "runs")), [cell])
         self.assertNotEqual(status(os.path.join(cut, "runs", cell)), "completed")
         self.run_grid(grid, cut)
         log = read(os.path.join(cut, "runner.log"))
@@ -234,27 +243,7 @@ class RunnerTest(unittest.TestCase):
         whole = os.path.join(self.dir, "whole")
         self.run_grid(grid, whole)
         cut = os.path.join(self.dir, "cut")
-        proc = subprocess.Popen([sys.executable, HBF_EXP, "run", grid, "--out", cut, "--build-dir",
-                                 BUILD, "--jobs", "1"], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL, start_new_session=True)
-        deadline = time.time() + 120
-        killed = False
-        single = None
-        while time.time() < deadline and proc.poll() is None:
-            runs = os.path.join(cut, "runs")
-            for c in (os.listdir(runs) if os.path.isdir(runs) else []):
-                resume = os.path.join(runs, c, "resume")
-                if c.startswith("single_") and os.path.isdir(resume) and any(
-                        n.endswith(".manifest") and int(n[4:10]) >= 15 for n in os.listdir(resume)):
-                    single = c
-            if single:
-                os.killpg(proc.pid, signal.SIGKILL)
-                killed = True
-                break
-            time.sleep(0.02)
-        proc.wait()
-        self.assertTrue(killed, "the runner ended before it could be killed")
-        time.sleep(0.5)
+        single = self.kill_when_a_set_is_written(grid, cut, "single_", 15)
         folder = os.path.join(cut, "runs", single)
         self.assertNotEqual(status(folder), "completed")
         self.run_grid(grid, cut)
